@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.22)
+project(dppo VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(Torch REQUIRED)
+find_package(mujoco REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+file(GLOB_RECURSE DPPO_SOURCES CONFIGURE_DEPENDS src/dppo/*.cc)
+add_library(dppo STATIC ${DPPO_SOURCES})
+target_include_directories(dppo PUBLIC src)
+target_link_libraries(dppo PUBLIC ${TORCH_LIBRARIES} mujoco::mujoco tomlplusplus::tomlplusplus
+                                  Threads::Threads)
+target_compile_options(dppo PUBLIC -Wall -Wextra -Wno-unused-parameter)
+# LibTorch headers cost ~15 s per file; one precompiled header serves the library, app and tests.
+target_precompile_headers(dppo PRIVATE <torch/torch.h>)
+
+file(GLOB DPPO_APP_SOURCES CONFIGURE_DEPENDS apps/*.cc)
+add_executable(dppo_cli ${DPPO_APP_SOURCES})
+set_target_properties(dppo_cli PROPERTIES OUTPUT_NAME dppo)
+target_link_libraries(dppo_cli PRIVATE dppo CLI11::CLI11)
+target_precompile_headers(dppo_cli REUSE_FROM dppo)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+find_package(benchmark QUIET)
+if(benchmark_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

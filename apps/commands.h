@@ -1,0 +1,33 @@
+// Subcommands of the `dppo` program.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "dppo/config/train_config.h"
+
+namespace dppo::cli {
+
+// Options that build a TrainConfig: --task, --config FILE, --set key=value (repeatable).
+struct ConfigOptions {
+  std::string task;
+  std::string config_file;
+  std::vector<std::string> overrides;
+  int threads = 0;
+
+  void add_to(CLI::App& command);
+  // defaults < base_file (if any) < --config < --set < --task < --threads; validated
+  TrainConfig resolve(const std::string& base_file = "") const;
+};
+
+void add_train_command(CLI::App& app, const std::atomic<bool>& stop_requested);
+void add_eval_command(CLI::App& app);
+void add_config_command(CLI::App& app);
+
+// Runs body, turning exceptions into one "error: ..." line and exit code 1.
+int report_errors(const std::function<int()>& body);
+
+}  // namespace dppo::cli

@@ -1,0 +1,22 @@
+#include <iostream>
+
+#include "commands.h"
+#include "dppo/config/config_file.h"
+
+namespace dppo::cli {
+
+void add_config_command(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "config", "Print the resolved config as TOML, every key with its meaning and default.");
+  auto options = std::make_shared<ConfigOptions>();
+  options->add_to(*command);
+  command->callback([options] {
+    const int rc = report_errors([&] {
+      std::cout << to_toml(options->resolve());
+      return 0;
+    });
+    if (rc) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace dppo::cli

@@ -1,0 +1,45 @@
+#include <torch/torch.h>
+
+#include <iostream>
+
+#include "commands.h"
+#include "dppo/config/config_file.h"
+#include "dppo/tasks/registry.h"
+
+namespace dppo::cli {
+
+void ConfigOptions::add_to(CLI::App& command) {
+  std::string tasks;
+  for (const auto& t : task_names()) tasks += (tasks.empty() ? "" : ", ") + t;
+  command.add_option("--task", task, "task to use (" + tasks + ")");
+  command.add_option("--config", config_file, "TOML config file (see `dppo config`)")
+      ->check(CLI::ExistingFile);
+  command.add_option("--set", overrides, "override one key, e.g. --set ppo.learning_rate=3e-4")
+      ->take_all();
+  command.add_option("--threads", threads,
+                     "threads for env stepping and LibTorch (sets env.num_threads and "
+                     "runner.torch_threads)");
+}
+
+TrainConfig ConfigOptions::resolve(const std::string& base_file) const {
+  TrainConfig config;
+  if (!base_file.empty()) apply_config_file(config, base_file);
+  if (!config_file.empty()) apply_config_file(config, config_file);
+  for (const auto& o : overrides) apply_override(config, o);
+  if (!task.empty()) config.task = task;
+  if (!is_task(config.task)) make_task(config, {}, 1);  // throws, naming the known tasks
+  if (threads > 0) config.env.num_threads = config.runner.torch_threads = threads;
+  validate(config);
+  return config;
+}
+
+int report_errors(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace dppo::cli

@@ -1,0 +1,74 @@
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "commands.h"
+#include "dppo/eval/risk_sweep.h"
+
+namespace dppo::cli {
+
+namespace {
+
+struct EvalArgs {
+  std::string checkpoint;
+  std::string run;
+  std::vector<double> betas;
+  int episodes = 500;
+  uint64_t seed = 12345;
+  std::string out;
+  int threads = 0;
+};
+
+int run_eval(const EvalArgs& args) {
+  if (args.checkpoint.empty() == args.run.empty()) {
+    throw std::runtime_error("give exactly one of --checkpoint FILE or --run DIR");
+  }
+  const std::filesystem::path path =
+      args.checkpoint.empty() ? std::filesystem::path(args.run) / "latest.pt" : std::filesystem::path(args.checkpoint);
+  auto loaded = load_policy(path);
+  if (args.threads > 0) {
+    loaded.config.env.num_threads = args.threads;
+    torch::set_num_threads(args.threads);
+  }
+  const RiskMetric metric = risk_metric(loaded.config);
+  const auto betas = args.betas.empty() ? default_sweep_betas(metric) : args.betas;
+  std::cout << path.string() << ": " << algorithm_name(loaded.config) << " on "
+            << loaded.config.task << ", iteration " << loaded.state.iteration << "; "
+            << sign_convention(metric) << "\n";
+  const auto rows = risk_sweep(loaded, betas, args.episodes, args.seed);
+  std::cout << format_table(rows);
+  if (!args.out.empty()) {
+    std::ofstream file(args.out);
+    if (!(file << to_json(rows))) throw std::runtime_error(args.out + ": cannot write");
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "eval",
+      "Evaluate a trained policy deterministically at fixed beta values (risk sweep): mean "
+      "return, fall rate and task metrics, one episode per env.");
+  auto args = std::make_shared<EvalArgs>();
+  command->add_option("--checkpoint", args->checkpoint, "checkpoint file (.pt)");
+  command->add_option("--run", args->run, "run directory (uses DIR/latest.pt)");
+  command
+      ->add_option("--betas", args->betas,
+                   "comma-separated betas (default: wang -1.5,-0.5,0,0.5,1.5; cvar 0.1,0.5,1)")
+      ->delimiter(',');
+  command->add_option("--episodes", args->episodes, "episodes per beta")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--seed", args->seed, "seed of the evaluation episodes");
+  command->add_option("--out", args->out, "also write the table as JSON to this file");
+  command->add_option("--threads", args->threads, "threads for env stepping and LibTorch");
+  command->callback([args] {
+    const int rc = report_errors([&] { return run_eval(*args); });
+    if (rc) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace dppo::cli

@@ -1,0 +1,73 @@
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+#include "dppo/eval/risk_sweep.h"
+#include "dppo/runner/checkpoint.h"
+#include "dppo/runner/trainer.h"
+
+namespace dppo::cli {
+
+namespace {
+
+struct TrainArgs {
+  ConfigOptions config;
+  std::string out;
+  bool resume = false;
+  int eval_episodes = 0;
+};
+
+int run_train(const TrainArgs& args, const std::atomic<bool>& stop_requested) {
+  const std::filesystem::path dir(args.out);
+  const bool has_run = std::filesystem::exists(dir / "latest.pt");
+  if (args.resume && !has_run) {
+    throw std::runtime_error(args.out + ": no latest.pt to resume from");
+  }
+  if (!args.resume && has_run) {
+    throw std::runtime_error(args.out + " already holds a run: pass --resume to continue it, or "
+                             "choose another --out");
+  }
+  // a resumed run starts from its own saved config; --config / --set may extend it
+  const TrainConfig config = args.config.resolve(args.resume ? (dir / "config.toml").string() : "");
+  std::cout << "training " << config.task << " (" << algorithm_name(config) << ", "
+            << sign_convention(risk_metric(config)) << ") into " << args.out << "\n";
+  const TrainResult result = train(config, {dir, args.resume, &stop_requested, true});
+  if (result.interrupted) {
+    std::cout << "interrupted: " << (dir / "latest.pt").string() << " holds iteration "
+              << result.iterations << "; continue with --resume\n";
+    return 130;
+  }
+  std::cout << "done: " << result.iterations << " iterations, checkpoint "
+            << (dir / "latest.pt").string() << "\n";
+  if (args.eval_episodes > 0) {
+    auto loaded = load_policy(dir / "latest.pt");
+    const auto rows = risk_sweep(loaded, default_sweep_betas(risk_metric(config)),
+                                 args.eval_episodes, config.seed + 1000);
+    std::cout << format_table(rows);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app, const std::atomic<bool>& stop_requested) {
+  auto* command = app.add_subcommand(
+      "train",
+      "Train a policy. Writes DIR/config.toml, DIR/metrics.jsonl, DIR/latest.pt (every "
+      "iteration) and DIR/checkpoint_<it>.pt. Ctrl-C stops cleanly; --resume continues.");
+  auto args = std::make_shared<TrainArgs>();
+  args->config.add_to(*command);
+  command->add_option("--out", args->out, "run directory")->required();
+  command->add_flag("--resume", args->resume, "continue the run in --out from its latest.pt");
+  command->add_option("--eval-episodes", args->eval_episodes,
+                      "after training, print the risk-sweep table over this many episodes "
+                      "per beta (0 = skip)");
+  command->callback([args, &stop_requested] {
+    const int rc = report_errors([&] { return run_train(*args, stop_requested); });
+    if (rc) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace dppo::cli

@@ -1,0 +1,30 @@
+// Reading and writing TrainConfig as TOML, with errors that name the file, the key and what was
+// expected. Every key, its type, range and meaning is declared once, in config_file.cc.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "dppo/config/train_config.h"
+
+namespace dppo {
+
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Applies the keys of a TOML file to `config`; unknown keys, wrong types and out-of-range values
+// throw ConfigError naming `path` and the key.
+void apply_config_file(TrainConfig& config, const std::string& path);
+// The same for TOML text; `source` names it in errors.
+void apply_config_text(TrainConfig& config, std::string_view text, const std::string& source);
+// One `key=value` override (value in TOML syntax; a bare word is taken as a string).
+void apply_override(TrainConfig& config, std::string_view assignment);
+// Cross-key checks (for example the beta range against the metric); throws ConfigError.
+void validate(const TrainConfig& config);
+
+// The whole config as TOML, each key with its description; reads back to the same config.
+std::string to_toml(const TrainConfig& config);
+
+}  // namespace dppo

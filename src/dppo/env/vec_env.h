@@ -1,0 +1,109 @@
+// The batched environment interface the runner trains on, and EnvPool, which batches independent
+// single-environment instances over a thread pool with automatic reset.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <random>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "dppo/env/thread_pool.h"
+
+namespace dppo {
+
+using Rng = std::mt19937_64;
+
+// Static description of a task's spaces.
+struct EnvSpec {
+  int num_obs = 0;
+  int num_actions = 0;
+  int beta_column = -1;  // observation column holding the risk parameter beta (-1: none)
+  std::vector<std::string> episode_metrics;  // names of per-episode task metrics
+};
+
+// One finished episode.
+struct EpisodeRecord {
+  int env = 0;
+  double episode_return = 0;  // undiscounted
+  int length = 0;             // steps
+  bool terminated = false;    // ended in a terminal state
+  bool timed_out = false;     // ended by the time limit
+  std::vector<double> metrics;  // EnvSpec::episode_metrics, in order
+};
+
+class VecEnv {
+ public:
+  virtual ~VecEnv() = default;
+  virtual const EnvSpec& spec() const = 0;
+  virtual int num_envs() const = 0;
+
+  // Resets every env; env i draws from its own generator seeded by (seed, i).
+  virtual void reset(uint64_t seed) = 0;
+  // Advances every env by one step. actions: [num_envs, num_actions]. Envs whose episode ended are
+  // reset at once: obs() is then the first observation of the next episode, final_obs() the last
+  // observation of the one that ended.
+  virtual void step(std::span<const float> actions) = 0;
+
+  virtual std::span<const float> obs() const = 0;        // [num_envs, num_obs]
+  virtual std::span<const float> final_obs() const = 0;  // [num_envs, num_obs], where done
+  virtual std::span<const float> rewards() const = 0;    // [num_envs]
+  virtual std::span<const uint8_t> terminated() const = 0;  // [num_envs]
+  virtual std::span<const uint8_t> timed_out() const = 0;   // [num_envs]
+  // Episodes finished since the last call, in env order.
+  virtual std::vector<EpisodeRecord> take_finished_episodes() = 0;
+};
+
+// One environment instance, stepped by EnvPool.
+class Env {
+ public:
+  struct StepResult {
+    float reward = 0;
+    bool terminated = false;
+    bool timed_out = false;
+  };
+  virtual ~Env() = default;
+  virtual void reset(Rng& rng) = 0;
+  virtual StepResult step(const float* action, Rng& rng) = 0;
+  virtual void observe(float* obs) const = 0;
+  // Values of EnvSpec::episode_metrics for the episode that just ended.
+  virtual void episode_metrics(double* out) const {}
+};
+
+using EnvFactory = std::function<std::unique_ptr<Env>()>;
+
+class EnvPool final : public VecEnv {
+ public:
+  EnvPool(EnvSpec spec, const EnvFactory& make_env, int num_envs, int num_threads);
+
+  const EnvSpec& spec() const override { return spec_; }
+  int num_envs() const override { return static_cast<int>(envs_.size()); }
+  void reset(uint64_t seed) override;
+  void step(std::span<const float> actions) override;
+  std::span<const float> obs() const override { return obs_; }
+  std::span<const float> final_obs() const override { return final_obs_; }
+  std::span<const float> rewards() const override { return rewards_; }
+  std::span<const uint8_t> terminated() const override { return terminated_; }
+  std::span<const uint8_t> timed_out() const override { return timed_out_; }
+  std::vector<EpisodeRecord> take_finished_episodes() override;
+
+ private:
+  void step_env(int i, const float* action);
+
+  EnvSpec spec_;
+  std::vector<std::unique_ptr<Env>> envs_;
+  std::vector<Rng> rngs_;
+  ThreadPool pool_;
+  std::vector<float> obs_, final_obs_, rewards_;
+  std::vector<uint8_t> terminated_, timed_out_;
+  std::vector<double> running_return_;
+  std::vector<int> running_length_;
+  std::vector<std::vector<EpisodeRecord>> finished_;  // per env
+};
+
+// A 64-bit mix of (seed, stream) for independent generator seeds (splitmix64).
+uint64_t mix_seed(uint64_t seed, uint64_t stream);
+
+}  // namespace dppo

@@ -1,0 +1,116 @@
+#include "dppo/eval/risk_sweep.h"
+
+#include <torch/torch.h>
+
+#include <cstdio>
+#include <sstream>
+
+#include "dppo/runner/metrics_log.h"
+#include "dppo/tasks/registry.h"
+
+namespace dppo {
+
+namespace {
+
+// One episode per env of the deterministic policy at a fixed beta.
+std::vector<EpisodeRecord> run_episodes(LoadedPolicy& loaded, double beta, int episodes,
+                                        uint64_t seed) {
+  torch::NoGradGuard no_grad;
+  auto env = make_task(loaded.config, {true, beta}, episodes);
+  const EnvSpec& spec = env->spec();
+  env->reset(seed);
+  std::vector<EpisodeRecord> first(episodes);
+  std::vector<bool> finished(episodes, false);
+  int remaining = episodes;
+  while (remaining > 0) {
+    const auto raw = torch::from_blob(const_cast<float*>(env->obs().data()),
+                                      {episodes, spec.num_obs});
+    const auto actions = loaded.policy->action_mean(loaded.policy->normalize(raw)).contiguous();
+    env->step({actions.data_ptr<float>(), static_cast<size_t>(actions.numel())});
+    for (auto& e : env->take_finished_episodes()) {
+      if (finished[e.env]) continue;
+      finished[e.env] = true;
+      first[e.env] = std::move(e);
+      --remaining;
+    }
+  }
+  return first;
+}
+
+double metric_or(const EnvSpec& spec, const EpisodeSummary& s, const std::string& name,
+                 double fallback) {
+  for (size_t m = 0; m < spec.episode_metrics.size(); ++m) {
+    if (spec.episode_metrics[m] == name) return s.metrics[m];
+  }
+  return fallback;
+}
+
+}  // namespace
+
+std::string algorithm_name(const TrainConfig& config) {
+  return is_distributional(config) ? "dppo-" + config.risk.metric : "ppo";
+}
+
+std::vector<double> default_sweep_betas(RiskMetric metric) {
+  switch (metric) {
+    case RiskMetric::kCvar:
+    case RiskMetric::kVar: return {0.1, 0.5, 1.0};
+    case RiskMetric::kWang: return {-1.5, -0.5, 0.0, 0.5, 1.5};
+    case RiskMetric::kNeutral: break;
+  }
+  return {0.0};
+}
+
+std::vector<RiskSweepRow> risk_sweep(LoadedPolicy& loaded, const std::vector<double>& betas,
+                                     int episodes, uint64_t seed) {
+  const EnvSpec spec = make_task(loaded.config, {true, betas.at(0)}, 1)->spec();
+  std::vector<RiskSweepRow> rows;
+  for (double beta : betas) {
+    // the same seed for every beta: differences come from the policy, not from the gusts drawn
+    const auto episodes_run = run_episodes(loaded, beta, episodes, seed);
+    const EpisodeSummary s = summarize(episodes_run, spec.episode_metrics.size());
+    RiskSweepRow row{algorithm_name(loaded.config), loaded.config.risk.metric, beta, s.episodes,
+                     s.mean_return, s.mean_length, metric_or(spec, s, "fell", s.termination_rate),
+                     metric_or(spec, s, "took_bridge", -1.0), {}};
+    for (size_t m = 0; m < spec.episode_metrics.size(); ++m) {
+      row.task_metrics.emplace_back(spec.episode_metrics[m], s.metrics[m]);
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::string format_table(const std::vector<RiskSweepRow>& rows) {
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-12s %-8s %6s %8s %11s %9s %11s %8s\n", "algorithm", "metric",
+                "beta", "episodes", "mean_return", "fall_rate", "bridge_rate", "length");
+  out << line;
+  for (const auto& r : rows) {
+    std::snprintf(line, sizeof line, "%-12s %-8s %6.2f %8lld %11.3f %9.3f %11.3f %8.1f\n",
+                  r.algorithm.c_str(), r.metric.c_str(), r.beta,
+                  static_cast<long long>(r.episodes), r.mean_return, r.fall_rate, r.bridge_rate,
+                  r.mean_length);
+    out << line;
+  }
+  return out.str();
+}
+
+std::string to_json(const std::vector<RiskSweepRow>& rows) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "[\n";
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    out << "  {\"algorithm\": \"" << r.algorithm << "\", \"metric\": \"" << r.metric
+        << "\", \"beta\": " << r.beta << ", \"episodes\": " << r.episodes
+        << ", \"mean_return\": " << r.mean_return << ", \"fall_rate\": " << r.fall_rate
+        << ", \"bridge_rate\": " << r.bridge_rate << ", \"mean_length\": " << r.mean_length;
+    for (const auto& [name, value] : r.task_metrics) out << ", \"" << name << "\": " << value;
+    out << "}" << (i + 1 < rows.size() ? "," : "") << "\n";
+  }
+  out << "]\n";
+  return out.str();
+}
+
+}  // namespace dppo

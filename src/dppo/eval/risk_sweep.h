@@ -1,0 +1,36 @@
+// Risk sweep: the deterministic policy (action mean) evaluated at fixed values of beta, each env
+// running exactly one episode so that short (failed) episodes are not over-counted.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dppo/runner/checkpoint.h"
+
+namespace dppo {
+
+struct RiskSweepRow {
+  std::string algorithm;  // ppo, dppo-wang, dppo-cvar, ...
+  std::string metric;     // the risk metric beta belongs to
+  double beta = 0;
+  int64_t episodes = 0;
+  double mean_return = 0;
+  double mean_length = 0;
+  double fall_rate = 0;    // the task's "fell" metric, else the early-termination rate
+  double bridge_rate = -1;  // the task's "took_bridge" metric, -1 where the task has none
+  std::vector<std::pair<std::string, double>> task_metrics;
+};
+
+// Name of the method of a config: "ppo" for the expected critic, else "dppo-<metric>".
+std::string algorithm_name(const TrainConfig& config);
+// The betas the paper reports for a metric: wang {-1.5, -0.5, 0, 0.5, 1.5}, cvar {0.1, 0.5, 1}.
+std::vector<double> default_sweep_betas(RiskMetric metric);
+
+std::vector<RiskSweepRow> risk_sweep(LoadedPolicy& loaded, const std::vector<double>& betas,
+                                     int episodes, uint64_t seed);
+
+std::string format_table(const std::vector<RiskSweepRow>& rows);
+std::string to_json(const std::vector<RiskSweepRow>& rows);
+
+}  // namespace dppo

@@ -1,0 +1,79 @@
+#include "dppo/nn/networks.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace dppo {
+
+torch::nn::Sequential make_mlp(int64_t inputs, const std::vector<int>& hidden, int64_t outputs,
+                               const std::string& activation) {
+  torch::nn::Sequential net;
+  int64_t width = inputs;
+  for (int h : hidden) {
+    net->push_back(torch::nn::Linear(width, h));
+    if (activation == "elu") {
+      net->push_back(torch::nn::ELU());
+    } else if (activation == "relu") {
+      net->push_back(torch::nn::ReLU());
+    } else if (activation == "tanh") {
+      net->push_back(torch::nn::Tanh());
+    } else {
+      throw std::invalid_argument("unknown activation '" + activation + "'");
+    }
+    width = h;
+  }
+  net->push_back(torch::nn::Linear(width, outputs));
+  return net;
+}
+
+EmpiricalNormalizerImpl::EmpiricalNormalizerImpl(int64_t size, double epsilon)
+    : epsilon_(epsilon) {
+  mean_ = register_buffer("mean", torch::zeros({size}));
+  var_ = register_buffer("var", torch::ones({size}));
+  count_ = register_buffer("count", torch::zeros({}, torch::kLong));
+}
+
+void EmpiricalNormalizerImpl::update(const torch::Tensor& batch) {
+  torch::NoGradGuard no_grad;
+  const int64_t n = batch.size(0);
+  const int64_t total = count() + n;
+  const double weight = static_cast<double>(n) / static_cast<double>(total);
+  const auto batch_mean = batch.mean(0);
+  const auto batch_var = batch.var(0, /*unbiased=*/false);
+  const auto delta = batch_mean - mean_;
+  // merged mean and (population) variance of the old samples and the batch
+  mean_.add_(delta * weight);
+  var_.copy_(var_ * (1 - weight) + batch_var * weight + delta * delta * weight * (1 - weight));
+  count_.fill_(total);
+}
+
+torch::Tensor EmpiricalNormalizerImpl::forward(const torch::Tensor& x) const {
+  return (x - mean_) / (var_.sqrt() + epsilon_);
+}
+
+GaussianActorImpl::GaussianActorImpl(int64_t inputs, int64_t actions,
+                                     const std::vector<int>& hidden,
+                                     const std::string& activation, double init_std,
+                                     double min_std)
+    : min_log_std_(std::log(std::max(min_std, 1e-8))) {
+  net_ = register_module("net", make_mlp(inputs, hidden, actions, activation));
+  log_std_ = register_parameter("log_std", torch::full({actions}, std::log(init_std)));
+}
+
+torch::Tensor GaussianActorImpl::std() const {
+  return torch::clamp_min(log_std_, min_log_std_).exp();
+}
+
+torch::Tensor GaussianActorImpl::log_prob(const torch::Tensor& mean,
+                                          const torch::Tensor& actions) const {
+  const auto log_std = torch::clamp_min(log_std_, min_log_std_);
+  const auto z = (actions - mean) / log_std.exp();
+  return (-0.5 * z * z - log_std - 0.5 * std::log(2 * M_PI)).sum(-1);
+}
+
+torch::Tensor GaussianActorImpl::entropy() const {
+  const auto log_std = torch::clamp_min(log_std_, min_log_std_);
+  return (log_std + 0.5 * std::log(2 * M_PI * M_E)).sum();
+}
+
+}  // namespace dppo

@@ -1,0 +1,49 @@
+// Networks of the actor-critic: MLP, Gaussian actor, critic (1 output = expected value, N outputs =
+// quantiles) and the empirical observation normaliser.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <string>
+#include <vector>
+
+namespace dppo {
+
+// Linear layers with `activation` between them ("elu", "relu", "tanh"); no activation at the end.
+torch::nn::Sequential make_mlp(int64_t inputs, const std::vector<int>& hidden, int64_t outputs,
+                               const std::string& activation);
+
+// Running mean and variance of observations with a sample count (Chan et al. parallel update).
+class EmpiricalNormalizerImpl : public torch::nn::Module {
+ public:
+  explicit EmpiricalNormalizerImpl(int64_t size, double epsilon = 1e-2);
+  void update(const torch::Tensor& batch);  // batch [B, size]
+  torch::Tensor forward(const torch::Tensor& x) const;
+  const torch::Tensor& mean() const { return mean_; }
+  const torch::Tensor& var() const { return var_; }
+  int64_t count() const { return count_.item<int64_t>(); }
+
+ private:
+  double epsilon_;
+  torch::Tensor mean_, var_, count_;
+};
+TORCH_MODULE(EmpiricalNormalizer);
+
+// Diagonal Gaussian over actions with a state-independent, clamped log-std.
+class GaussianActorImpl : public torch::nn::Module {
+ public:
+  GaussianActorImpl(int64_t inputs, int64_t actions, const std::vector<int>& hidden,
+                    const std::string& activation, double init_std, double min_std);
+  torch::Tensor mean(const torch::Tensor& obs) { return net_->forward(obs); }
+  torch::Tensor std() const;  // [actions]
+  torch::Tensor log_prob(const torch::Tensor& mean, const torch::Tensor& actions) const;  // [B]
+  torch::Tensor entropy() const;                                                          // []
+
+ private:
+  torch::nn::Sequential net_{nullptr};
+  torch::Tensor log_std_;
+  double min_log_std_;
+};
+TORCH_MODULE(GaussianActor);
+
+}  // namespace dppo

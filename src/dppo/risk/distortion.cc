@@ -1,0 +1,141 @@
+#include "dppo/risk/distortion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace dppo {
+
+RiskMetric parse_risk_metric(std::string_view name) {
+  if (name == "neutral") return RiskMetric::kNeutral;
+  if (name == "wang") return RiskMetric::kWang;
+  if (name == "cvar") return RiskMetric::kCvar;
+  if (name == "var") return RiskMetric::kVar;
+  throw std::invalid_argument("unknown risk metric '" + std::string(name) +
+                              "' (expected one of: neutral, wang, cvar, var)");
+}
+
+std::string to_string(RiskMetric metric) {
+  switch (metric) {
+    case RiskMetric::kNeutral: return "neutral";
+    case RiskMetric::kWang: return "wang";
+    case RiskMetric::kCvar: return "cvar";
+    case RiskMetric::kVar: return "var";
+  }
+  return "?";
+}
+
+BetaRange default_training_range(RiskMetric metric) {
+  switch (metric) {
+    case RiskMetric::kWang: return {-1.5, 1.5};
+    case RiskMetric::kCvar:
+    case RiskMetric::kVar: return {0.05, 1.0};
+    case RiskMetric::kNeutral: break;
+  }
+  return {0.0, 0.0};
+}
+
+BetaRange valid_range(RiskMetric metric) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  switch (metric) {
+    case RiskMetric::kCvar:
+    case RiskMetric::kVar: return {1e-6, 1.0};
+    case RiskMetric::kWang:
+    case RiskMetric::kNeutral: break;
+  }
+  return {-kInf, kInf};
+}
+
+double neutral_beta(RiskMetric metric) {
+  switch (metric) {
+    case RiskMetric::kCvar: return 1.0;
+    case RiskMetric::kVar: return 0.5;
+    case RiskMetric::kWang:
+    case RiskMetric::kNeutral: break;
+  }
+  return 0.0;
+}
+
+std::string sign_convention(RiskMetric metric) {
+  switch (metric) {
+    case RiskMetric::kWang: return "wang: beta > 0 = risk-averse, beta < 0 = risk-seeking, 0 = neutral";
+    case RiskMetric::kCvar: return "cvar: beta in (0, 1], smaller = more risk-averse, 1 = neutral";
+    case RiskMetric::kVar: return "var: beta in (0, 1] is the quantile level, smaller = more averse";
+    case RiskMetric::kNeutral: break;
+  }
+  return "neutral: beta has no effect on the value";
+}
+
+double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
+double normal_quantile(double p) {
+  if (p <= 0.0) return -std::numeric_limits<double>::infinity();
+  if (p >= 1.0) return std::numeric_limits<double>::infinity();
+  // rational approximation (P. J. Acklam), relative error 1.15e-9
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+                             1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
+  static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+                             6.680131188771972e+01,  -1.328068155288572e+01};
+  static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                             -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
+  static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
+                             3.754408661907416e+00};
+  constexpr double kLow = 0.02425;
+  double x;
+  if (p < kLow || p > 1.0 - kLow) {
+    const double q = std::sqrt(-2.0 * std::log(p < kLow ? p : 1.0 - p));
+    x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
+    if (p > kLow) x = -x;
+  } else {
+    const double q = p - 0.5, r = q * q;
+    x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+        (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
+  }
+  // one Newton step on the exact CDF brings it to double precision
+  const double e = normal_cdf(x) - p;
+  const double density = std::exp(-0.5 * x * x) / std::sqrt(2.0 * M_PI);
+  return x - e / density;
+}
+
+double distort(RiskMetric metric, double beta, double tau) {
+  tau = std::clamp(tau, 0.0, 1.0);
+  switch (metric) {
+    case RiskMetric::kNeutral: return tau;
+    case RiskMetric::kWang:
+      if (tau == 0.0 || tau == 1.0) return tau;
+      return normal_cdf(normal_quantile(tau) + beta);
+    case RiskMetric::kCvar: return std::min(tau / beta, 1.0);
+    case RiskMetric::kVar: return tau >= beta ? 1.0 : 0.0;
+  }
+  return tau;
+}
+
+std::vector<double> distortion_weights(RiskMetric metric, double beta, int n) {
+  if (n <= 0) throw std::invalid_argument("distortion_weights: n must be positive");
+  const BetaRange valid = valid_range(metric);
+  if (metric != RiskMetric::kNeutral && !(beta >= valid.min && beta <= valid.max)) {
+    throw std::invalid_argument("beta = " + std::to_string(beta) + " is outside the valid range of " +
+                                sign_convention(metric));
+  }
+  std::vector<double> weights(n);
+  // tau_k = k / n; VaR's step is placed at the first fraction that reaches beta
+  double previous = 0.0;
+  for (int k = 1; k <= n; ++k) {
+    const double current = distort(metric, beta, static_cast<double>(k) / n);
+    weights[k - 1] = current - previous;
+    previous = current;
+  }
+  return weights;
+}
+
+double distorted_value(RiskMetric metric, double beta, std::vector<double> quantiles) {
+  std::sort(quantiles.begin(), quantiles.end());
+  const auto weights = distortion_weights(metric, beta, static_cast<int>(quantiles.size()));
+  double value = 0.0;
+  for (size_t k = 0; k < quantiles.size(); ++k) value += weights[k] * quantiles[k];
+  return value;
+}
+
+}  // namespace dppo

@@ -1,0 +1,126 @@
+#include "dppo/runner/checkpoint.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+
+#include <stdexcept>
+
+#include "dppo/config/config_file.h"
+
+namespace dppo {
+
+namespace {
+
+constexpr int64_t kFormatVersion = 1;
+
+torch::Tensor shape_tensor(const PolicyShape& s) {
+  return torch::tensor({s.num_obs, s.num_actions, s.beta_column, s.critic_outputs}, torch::kLong);
+}
+
+PolicyShape shape_from(const torch::Tensor& t) {
+  return {t[0].item<int64_t>(), t[1].item<int64_t>(), t[2].item<int64_t>(), t[3].item<int64_t>()};
+}
+
+torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const std::string& key) {
+  torch::Tensor t;
+  archive.read(key, t);
+  return t;
+}
+
+void open_archive(torch::serialize::InputArchive& archive, const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) {
+    throw std::runtime_error(path.string() + ": checkpoint not found");
+  }
+  try {
+    archive.load_from(path.string());
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(path.string() + ": not a dppo checkpoint (cannot read archive)");
+  }
+  torch::Tensor version;
+  if (!archive.try_read("format_version", version) || version.item<int64_t>() != kFormatVersion) {
+    throw std::runtime_error(path.string() + ": unsupported checkpoint format (expected version " +
+                             std::to_string(kFormatVersion) + ")");
+  }
+}
+
+TrainConfig read_config(torch::serialize::InputArchive& archive,
+                        const std::filesystem::path& path) {
+  c10::IValue text;
+  archive.read("config", text);
+  TrainConfig config;
+  apply_config_text(config, text.toStringRef(), path.string() + " (embedded config)");
+  return config;
+}
+
+TrainingState read_state(torch::serialize::InputArchive& archive) {
+  return {read_tensor(archive, "iteration").item<int64_t>(),
+          read_tensor(archive, "total_steps").item<int64_t>(),
+          read_tensor(archive, "elapsed_seconds").item<double>(),
+          read_tensor(archive, "learning_rate").item<double>()};
+}
+
+}  // namespace
+
+PolicyShape policy_shape(const TrainConfig& config, int num_obs, int num_actions,
+                         int beta_column) {
+  return {num_obs, num_actions, beta_column,
+          is_distributional(config) ? config.critic.num_quantiles : 1};
+}
+
+void save_checkpoint(const std::filesystem::path& path, const TrainConfig& config,
+                     ActorCritic& policy, torch::optim::Optimizer& optimizer,
+                     const torch::Generator& generator, const TrainingState& state) {
+  torch::serialize::OutputArchive archive;
+  archive.write("format_version", torch::tensor(kFormatVersion));
+  archive.write("config", c10::IValue(to_toml(config)));
+  archive.write("shape", shape_tensor(policy->shape()));
+  torch::serialize::OutputArchive policy_archive, optimizer_archive;
+  policy->save(policy_archive);
+  optimizer.save(optimizer_archive);
+  archive.write("policy", policy_archive);
+  archive.write("optimizer", optimizer_archive);
+  archive.write("generator", generator.get_state());
+  archive.write("iteration", torch::tensor(state.iteration));
+  archive.write("total_steps", torch::tensor(state.total_steps));
+  archive.write("elapsed_seconds", torch::tensor(state.elapsed_seconds, torch::kFloat64));
+  archive.write("learning_rate", torch::tensor(state.learning_rate, torch::kFloat64));
+  // write beside, then rename over: readers see the old file or the new one, never half of one
+  auto temporary = path;
+  temporary += ".tmp";
+  archive.save_to(temporary.string());
+  std::filesystem::rename(temporary, path);
+}
+
+TrainingState restore_checkpoint(const std::filesystem::path& path, ActorCritic& policy,
+                                 torch::optim::Optimizer& optimizer, torch::Generator& generator) {
+  torch::serialize::InputArchive archive;
+  open_archive(archive, path);
+  const PolicyShape saved = shape_from(read_tensor(archive, "shape"));
+  const PolicyShape& current = policy->shape();
+  if (saved.num_obs != current.num_obs || saved.num_actions != current.num_actions ||
+      saved.critic_outputs != current.critic_outputs) {
+    throw std::runtime_error(path.string() + ": checkpoint shape does not match the config");
+  }
+  torch::serialize::InputArchive policy_archive, optimizer_archive;
+  archive.read("policy", policy_archive);
+  archive.read("optimizer", optimizer_archive);
+  policy->load(policy_archive);
+  optimizer.load(optimizer_archive);
+  generator.set_state(read_tensor(archive, "generator"));
+  return read_state(archive);
+}
+
+LoadedPolicy load_policy(const std::filesystem::path& path) {
+  torch::serialize::InputArchive archive;
+  open_archive(archive, path);
+  LoadedPolicy loaded;
+  loaded.config = read_config(archive, path);
+  loaded.policy = ActorCritic(shape_from(read_tensor(archive, "shape")), loaded.config.policy);
+  torch::serialize::InputArchive policy_archive;
+  archive.read("policy", policy_archive);
+  loaded.policy->load(policy_archive);
+  loaded.policy->eval();
+  loaded.state = read_state(archive);
+  return loaded;
+}
+
+}  // namespace dppo

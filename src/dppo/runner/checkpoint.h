@@ -1,0 +1,42 @@
+// Checkpoints: everything a run needs to continue or to be evaluated, in one LibTorch archive,
+// written atomically (temporary file + rename) so an interrupted write never replaces a good one.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "dppo/config/train_config.h"
+#include "dppo/nn/actor_critic.h"
+
+namespace dppo {
+
+struct TrainingState {
+  int64_t iteration = 0;  // iterations completed
+  int64_t total_steps = 0;
+  double elapsed_seconds = 0;
+  double learning_rate = 0;
+};
+
+void save_checkpoint(const std::filesystem::path& path, const TrainConfig& config,
+                     ActorCritic& policy, torch::optim::Optimizer& optimizer,
+                     const torch::Generator& generator, const TrainingState& state);
+
+// Restores policy weights, optimizer and generator in place; returns the saved state.
+TrainingState restore_checkpoint(const std::filesystem::path& path, ActorCritic& policy,
+                                 torch::optim::Optimizer& optimizer, torch::Generator& generator);
+
+// A policy rebuilt from a checkpoint alone, with the config it was trained with.
+struct LoadedPolicy {
+  TrainConfig config;
+  ActorCritic policy{nullptr};
+  TrainingState state;
+};
+LoadedPolicy load_policy(const std::filesystem::path& path);
+
+// The shape of the policy of a config on its task.
+PolicyShape policy_shape(const TrainConfig& config, int num_obs, int num_actions, int beta_column);
+
+}  // namespace dppo

@@ -1,0 +1,71 @@
+#include "dppo/runner/metrics_log.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace dppo {
+
+MetricsRow& MetricsRow::add(const std::string& key, double value) {
+  fields_.emplace_back(key, value);
+  return *this;
+}
+
+std::string MetricsRow::json() const {
+  std::ostringstream out;
+  out.precision(10);
+  out << "{";
+  for (size_t i = 0; i < fields_.size(); ++i) {
+    out << (i ? ", " : "") << '"' << fields_[i].first << "\": ";
+    if (std::isfinite(fields_[i].second)) {
+      out << fields_[i].second;
+    } else {
+      out << "null";
+    }
+  }
+  out << "}";
+  return out.str();
+}
+
+MetricsLog::MetricsLog(const std::filesystem::path& path, bool append) {
+  std::filesystem::create_directories(path.parent_path());
+  file_.open(path, append ? std::ios::app : std::ios::trunc);
+  if (!file_) throw std::runtime_error(path.string() + ": cannot open metrics log for writing");
+}
+
+void MetricsLog::write(const MetricsRow& row) { file_ << row.json() << "\n" << std::flush; }
+
+EpisodeSummary summarize(const std::vector<EpisodeRecord>& episodes, size_t num_metrics) {
+  EpisodeSummary s;
+  s.metrics.assign(num_metrics, 0.0);
+  s.episodes = static_cast<int64_t>(episodes.size());
+  if (episodes.empty()) return s;
+  for (const auto& e : episodes) {
+    s.mean_return += e.episode_return;
+    s.mean_length += e.length;
+    s.termination_rate += e.terminated;
+    for (size_t m = 0; m < num_metrics; ++m) s.metrics[m] += e.metrics[m];
+  }
+  const double n = static_cast<double>(episodes.size());
+  s.mean_return /= n;
+  s.mean_length /= n;
+  s.termination_rate /= n;
+  for (auto& m : s.metrics) m /= n;
+  return s;
+}
+
+std::string format_duration(double seconds) {
+  const long s = std::lround(std::max(0.0, seconds));
+  char text[32];
+  if (s >= 3600) {
+    std::snprintf(text, sizeof text, "%ldh%02ldm", s / 3600, (s % 3600) / 60);
+  } else if (s >= 60) {
+    std::snprintf(text, sizeof text, "%ldm%02lds", s / 60, s % 60);
+  } else {
+    std::snprintf(text, sizeof text, "%lds", s);
+  }
+  return text;
+}
+
+}  // namespace dppo

@@ -1,0 +1,45 @@
+// Per-iteration metrics as JSON lines, and summaries of finished episodes.
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "dppo/env/vec_env.h"
+
+namespace dppo {
+
+// One JSON object with numeric fields, in insertion order.
+class MetricsRow {
+ public:
+  MetricsRow& add(const std::string& key, double value);
+  std::string json() const;
+
+ private:
+  std::vector<std::pair<std::string, double>> fields_;
+};
+
+class MetricsLog {
+ public:
+  MetricsLog(const std::filesystem::path& path, bool append);
+  void write(const MetricsRow& row);
+
+ private:
+  std::ofstream file_;
+};
+
+struct EpisodeSummary {
+  int64_t episodes = 0;
+  double mean_return = 0;
+  double mean_length = 0;
+  double termination_rate = 0;
+  std::vector<double> metrics;  // means of the task's episode metrics
+};
+EpisodeSummary summarize(const std::vector<EpisodeRecord>& episodes, size_t num_metrics);
+
+// "1h02m", "3m05s", "12s"
+std::string format_duration(double seconds);
+
+}  // namespace dppo

@@ -1,0 +1,97 @@
+#include "dppo/risk/distortion.h"
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <numeric>
+
+#include "dppo/risk/distortion_tensor.h"
+
+namespace dppo {
+namespace {
+
+TEST(Distortion, CvarHalfOverFiveQuantiles) {
+  const auto w = distortion_weights(RiskMetric::kCvar, 0.5, 5);
+  const std::vector<double> expected = {0.4, 0.4, 0.2, 0.0, 0.0};
+  for (int i = 0; i < 5; ++i) EXPECT_NEAR(w[i], expected[i], 1e-12) << i;
+}
+
+TEST(Distortion, WangZeroAndNeutralAreUniform) {
+  for (auto metric : {RiskMetric::kWang, RiskMetric::kNeutral}) {
+    for (double w : distortion_weights(metric, 0.0, 7)) EXPECT_NEAR(w, 1.0 / 7, 1e-12);
+  }
+  for (double w : distortion_weights(RiskMetric::kCvar, 1.0, 9)) EXPECT_NEAR(w, 1.0 / 9, 1e-12);
+}
+
+TEST(Distortion, WeightsAreNonNegativeAndSumToOne) {
+  for (auto [metric, beta] : std::vector<std::pair<RiskMetric, double>>{
+           {RiskMetric::kWang, -1.5}, {RiskMetric::kWang, 0.7}, {RiskMetric::kCvar, 0.13},
+           {RiskMetric::kCvar, 0.99}, {RiskMetric::kVar, 0.3}, {RiskMetric::kVar, 1.0}}) {
+    const auto w = distortion_weights(metric, beta, 200);
+    EXPECT_NEAR(std::accumulate(w.begin(), w.end(), 0.0), 1.0, 1e-12);
+    for (double x : w) EXPECT_GE(x, 0.0);
+  }
+}
+
+TEST(Distortion, AverseWeightsFavourLowQuantiles) {
+  // the weighted mean rank falls below the uniform mean rank for averse betas
+  const auto mean_rank = [](const std::vector<double>& w) {
+    double r = 0;
+    for (size_t i = 0; i < w.size(); ++i) r += w[i] * i;
+    return r;
+  };
+  const double uniform = (50 - 1) / 2.0;
+  EXPECT_LT(mean_rank(distortion_weights(RiskMetric::kWang, 1.0, 50)), uniform - 5);
+  EXPECT_GT(mean_rank(distortion_weights(RiskMetric::kWang, -1.0, 50)), uniform + 5);
+  EXPECT_LT(mean_rank(distortion_weights(RiskMetric::kCvar, 0.3, 50)), uniform - 5);
+  // more averse, lower value
+  const std::vector<double> q = {-3, -1, 0, 2, 5, 9};
+  EXPECT_LT(distorted_value(RiskMetric::kWang, 1.5, q), distorted_value(RiskMetric::kWang, 0.5, q));
+  EXPECT_LT(distorted_value(RiskMetric::kWang, 0.5, q), distorted_value(RiskMetric::kWang, -0.5, q));
+}
+
+TEST(Distortion, WangMatchesClosedFormOnTwoQuantiles) {
+  // n = 2: weights [Phi(beta), 1 - Phi(beta)] since Phi^-1(0.5) = 0
+  const auto w = distortion_weights(RiskMetric::kWang, 0.8, 2);
+  EXPECT_NEAR(w[0], normal_cdf(0.8), 1e-12);
+  EXPECT_NEAR(normal_cdf(0.8), 0.7881446014166034, 1e-12);
+}
+
+TEST(Distortion, NormalQuantileInvertsCdf) {
+  for (double p : {1e-9, 1e-4, 0.01, 0.3, 0.5, 0.77, 0.999, 1 - 1e-9}) {
+    EXPECT_NEAR(normal_cdf(normal_quantile(p)), p, 1e-12 + 1e-9 * p);
+  }
+}
+
+TEST(Distortion, VarPicksTheQuantile) {
+  EXPECT_DOUBLE_EQ(distorted_value(RiskMetric::kVar, 0.5, {4, 1, 3, 2}), 2.0);
+  EXPECT_DOUBLE_EQ(distorted_value(RiskMetric::kVar, 1.0, {4, 1, 3, 2}), 4.0);
+}
+
+TEST(Distortion, InvalidInputsAreRejected) {
+  EXPECT_THROW(parse_risk_metric("wangg"), std::invalid_argument);
+  EXPECT_THROW(distortion_weights(RiskMetric::kCvar, 0.0, 5), std::invalid_argument);
+  EXPECT_THROW(distortion_weights(RiskMetric::kCvar, 1.5, 5), std::invalid_argument);
+}
+
+TEST(Distortion, TensorVersionMatchesScalar) {
+  const std::vector<double> betas = {-1.5, -0.2, 0.0, 0.9, 1.5};
+  const auto quantiles = torch::randn({5, 33}, torch::kFloat64);
+  for (auto [metric, scale] : std::vector<std::pair<RiskMetric, double>>{
+           {RiskMetric::kWang, 1.0}, {RiskMetric::kCvar, 0.0}, {RiskMetric::kNeutral, 1.0}}) {
+    std::vector<double> b = betas;
+    if (metric == RiskMetric::kCvar) b = {0.05, 0.2, 0.5, 0.77, 1.0};
+    const auto beta = torch::tensor(b, torch::kFloat64);
+    const auto w = distortion_weights(metric, beta, 33);
+    const auto values = distorted_value(metric, quantiles, beta);
+    for (int i = 0; i < 5; ++i) {
+      const auto expected = distortion_weights(metric, b[i], 33);
+      for (int k = 0; k < 33; ++k) EXPECT_NEAR(w[i][k].item<double>(), expected[k], 1e-9);
+      std::vector<double> q(quantiles[i].data_ptr<double>(), quantiles[i].data_ptr<double>() + 33);
+      EXPECT_NEAR(values[i].item<double>(), distorted_value(metric, b[i], q), 1e-9);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace dppo
