@@ -25,8 +25,9 @@ int run_eval(const EvalArgs& args) {
   if (args.checkpoint.empty() == args.run.empty()) {
     throw std::runtime_error("give exactly one of --checkpoint FILE or --run DIR");
   }
-  const std::filesystem::path path =
-      args.checkpoint.empty() ? std::filesystem::path(args.run) / "latest.pt" : std::filesystem::path(args.checkpoint);
+  const std::filesystem::path path = args.checkpoint.empty()
+                                         ? std::filesystem::path(args.run) / "latest.pt"
+                                         : std::filesystem::path(args.checkpoint);
   auto loaded = load_policy(path);
   if (args.threads > 0) {
     loaded.config.env.num_threads = args.threads;

@@ -26,7 +26,8 @@ int run_train(const TrainArgs& args, const std::atomic<bool>& stop_requested) {
     throw std::runtime_error(args.out + ": no latest.pt to resume from");
   }
   if (!args.resume && has_run) {
-    throw std::runtime_error(args.out + " already holds a run: pass --resume to continue it, or "
+    throw std::runtime_error(args.out +
+                             " already holds a run: pass --resume to continue it, or "
                              "choose another --out");
   }
   // a resumed run starts from its own saved config; --config / --set may extend it

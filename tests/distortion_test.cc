@@ -24,9 +24,12 @@ TEST(Distortion, WangZeroAndNeutralAreUniform) {
 }
 
 TEST(Distortion, WeightsAreNonNegativeAndSumToOne) {
-  for (auto [metric, beta] : std::vector<std::pair<RiskMetric, double>>{
-           {RiskMetric::kWang, -1.5}, {RiskMetric::kWang, 0.7}, {RiskMetric::kCvar, 0.13},
-           {RiskMetric::kCvar, 0.99}, {RiskMetric::kVar, 0.3}, {RiskMetric::kVar, 1.0}}) {
+  for (auto [metric, beta] : std::vector<std::pair<RiskMetric, double>>{{RiskMetric::kWang, -1.5},
+                                                                        {RiskMetric::kWang, 0.7},
+                                                                        {RiskMetric::kCvar, 0.13},
+                                                                        {RiskMetric::kCvar, 0.99},
+                                                                        {RiskMetric::kVar, 0.3},
+                                                                        {RiskMetric::kVar, 1.0}}) {
     const auto w = distortion_weights(metric, beta, 200);
     EXPECT_NEAR(std::accumulate(w.begin(), w.end(), 0.0), 1.0, 1e-12);
     for (double x : w) EXPECT_GE(x, 0.0);
@@ -47,7 +50,8 @@ TEST(Distortion, AverseWeightsFavourLowQuantiles) {
   // more averse, lower value
   const std::vector<double> q = {-3, -1, 0, 2, 5, 9};
   EXPECT_LT(distorted_value(RiskMetric::kWang, 1.5, q), distorted_value(RiskMetric::kWang, 0.5, q));
-  EXPECT_LT(distorted_value(RiskMetric::kWang, 0.5, q), distorted_value(RiskMetric::kWang, -0.5, q));
+  EXPECT_LT(distorted_value(RiskMetric::kWang, 0.5, q),
+            distorted_value(RiskMetric::kWang, -0.5, q));
 }
 
 TEST(Distortion, WangMatchesClosedFormOnTwoQuantiles) {

@@ -67,7 +67,8 @@ torch::Tensor Ppo::value_loss(const torch::Tensor& pred, const torch::Tensor& ol
     const auto clipped = old + (v - old).clamp(-ppo_.clip, ppo_.clip);
     return torch::max(error, (clipped - returns).pow(2)).mean();
   }
-  if (critic_.loss == "quantile_huber") return quantile_huber_loss(pred, targets, critic_.huber_kappa);
+  if (critic_.loss == "quantile_huber")
+    return quantile_huber_loss(pred, targets, critic_.huber_kappa);
   if (critic_.loss == "quantile_l1") return quantile_l1_loss(pred, targets);
   if (critic_.energy_samples > 0) {
     return energy_distance(resample(pred, critic_.energy_samples, generator),
@@ -134,7 +135,8 @@ UpdateStats Ppo::update(const Rollout& r, torch::Generator& generator) {
       stats.value_loss += v_loss.item<double>();
       stats.entropy += entropy.item<double>();
       stats.kl += kl;
-      stats.clip_fraction += ((ratio - 1).abs() > ppo_.clip).to(torch::kFloat).mean().item<double>();
+      stats.clip_fraction +=
+          ((ratio - 1).abs() > ppo_.clip).to(torch::kFloat).mean().item<double>();
       ++updates;
     }
   }

@@ -2,8 +2,9 @@
 //
 // Conventions shared by both functions (all tensors [T, E, ...], float):
 //   terminated[t]  1 where the episode ended in a terminal state at step t (nothing to bootstrap),
-//   done[t]        1 where it ended at all (terminated or timed out): the next row is a new episode,
-//   next_*[t]      the critic's estimate at the successor of step t: s_{t+1} inside an episode, the
+//   done[t]        1 where it ended at all (terminated or timed out): the next row is a new
+//   episode, next_*[t]      the critic's estimate at the successor of step t: s_{t+1} inside an
+//   episode, the
 //                  true final observation at a timeout, s_T after the last step (see successor()).
 #pragma once
 
@@ -12,7 +13,8 @@
 namespace dppo {
 
 // The critic output at each step's successor: rows of `values` shifted by one, `last` after the
-// final step, and `at_timeout` where an episode timed out. values, at_timeout [T, E, K]; last [E, K].
+// final step, and `at_timeout` where an episode timed out. values, at_timeout [T, E, K]; last [E,
+// K].
 torch::Tensor successor(const torch::Tensor& values, const torch::Tensor& last,
                         const torch::Tensor& at_timeout, const torch::Tensor& timed_out);
 

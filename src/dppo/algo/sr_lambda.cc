@@ -5,9 +5,9 @@
 namespace dppo {
 
 torch::Tensor sr_lambda_targets(const torch::Tensor& rewards, const torch::Tensor& samples,
-                                const torch::Tensor& next_samples,
-                                const torch::Tensor& terminated, const torch::Tensor& done,
-                                double gamma, double lambda, torch::Generator& generator) {
+                                const torch::Tensor& next_samples, const torch::Tensor& terminated,
+                                const torch::Tensor& done, double gamma, double lambda,
+                                torch::Generator& generator) {
   TORCH_CHECK(samples.dim() == 3 && samples.sizes() == next_samples.sizes(),
               "sr_lambda_targets: samples and next_samples must both be [T, E, M]");
   const int64_t steps = samples.size(0);

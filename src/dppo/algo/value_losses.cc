@@ -9,9 +9,9 @@ namespace {
 // Sorted targets of each row and their prefix sums of y and y^2, with a leading zero column, so
 // that sums over "targets below a threshold" are gathers at searchsorted positions.
 struct SortedTargets {
-  torch::Tensor y;        // [B, M] ascending
-  torch::Tensor sum1;     // [B, M + 1]
-  torch::Tensor sum2;     // [B, M + 1]
+  torch::Tensor y;     // [B, M] ascending
+  torch::Tensor sum1;  // [B, M + 1]
+  torch::Tensor sum2;  // [B, M + 1]
   int64_t count;
 
   // number of targets below (or, with right = true, not above) each threshold [B, K]
@@ -70,7 +70,8 @@ torch::Tensor quantile_huber_loss(const torch::Tensor& pred, const torch::Tensor
   TORCH_CHECK(kappa > 0, "quantile_huber_loss: kappa must be positive");
   const auto [theta, y] = centred(pred, target);
   const auto t = sort_targets(y);
-  // region boundaries among the sorted targets: y < theta - kappa | < theta | <= theta + kappa | above
+  // region boundaries among the sorted targets: y < theta - kappa | < theta | <= theta + kappa |
+  // above
   const auto k_far_below = t.rank(theta - kappa);
   const auto k_below = t.rank(theta);
   const auto k_near_above = t.rank(theta + kappa, /*right=*/true);
@@ -81,8 +82,7 @@ torch::Tensor quantile_huber_loss(const torch::Tensor& pred, const torch::Tensor
   const auto n_far_below = k_far_below.to(theta.scalar_type());
   const auto n_far_above = (m - k_near_above).to(theta.scalar_type());
   const auto far_below = kappa * (n_far_below * (theta - kappa / 2) - s1(k_far_below));
-  const auto far_above =
-      kappa * (s1(m) - s1(k_near_above) - n_far_above * (theta + kappa / 2));
+  const auto far_above = kappa * (s1(m) - s1(k_near_above) - n_far_above * (theta + kappa / 2));
   // quadratic parts: sum (y - theta)^2 / 2 = (S2 - 2 theta S1 + n theta^2) / 2
   const auto quadratic = [&](const torch::Tensor& lo, const torch::Tensor& hi) {
     const auto n = (hi - lo).to(theta.scalar_type());

@@ -1,11 +1,12 @@
 #include "dppo/config/config_file.h"
 
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
-#include <toml++/toml.h>
 #include <variant>
 #include <vector>
 
@@ -35,13 +36,21 @@ std::vector<Field> fields(TrainConfig& c) {
       {"seed", &c.seed, "seed of every random generator of the run", 0, 1e18},
       {"env.num_envs", &c.env.num_envs, "parallel environment instances", 1, 1 << 20},
       {"env.num_threads", &c.env.num_threads, "env stepping threads, 0 = all cores", 0, 256},
-      {"risk.metric", &c.risk.metric, "risk metric applied to the value distribution in GAE",
-       -kInf, kInf, {"neutral", "wang", "cvar", "var"}},
+      {"risk.metric",
+       &c.risk.metric,
+       "risk metric applied to the value distribution in GAE",
+       -kInf,
+       kInf,
+       {"neutral", "wang", "cvar", "var"}},
       {"risk.beta_range", &c.risk.beta_range,
        "[min, max] of the beta sampled per env; [] = the metric's default"},
       {"policy.actor_hidden", &c.policy.actor_hidden, "actor MLP hidden sizes", 1, 1 << 16},
       {"policy.critic_hidden", &c.policy.critic_hidden, "critic MLP hidden sizes", 1, 1 << 16},
-      {"policy.activation", &c.policy.activation, "hidden activation", -kInf, kInf,
+      {"policy.activation",
+       &c.policy.activation,
+       "hidden activation",
+       -kInf,
+       kInf,
        {"elu", "relu", "tanh"}},
       {"policy.init_noise_std", &c.policy.init_noise_std, "initial action std", 1e-6, 100},
       {"policy.min_noise_std", &c.policy.min_noise_std, "lower clamp of the action std", 0, 100},
@@ -49,16 +58,23 @@ std::vector<Field> fields(TrainConfig& c) {
        "empirical observation normalisation"},
       {"policy.critic_sees_beta", &c.policy.critic_sees_beta,
        "feed beta to the critic too (the paper does not)"},
-      {"critic.kind", &c.critic.kind, "expected = PPO, quantile = DPPO", -kInf, kInf,
+      {"critic.kind",
+       &c.critic.kind,
+       "expected = PPO, quantile = DPPO",
+       -kInf,
+       kInf,
        {"expected", "quantile"}},
       {"critic.num_quantiles", &c.critic.num_quantiles, "quantiles N of the critic", 1, 10000},
-      {"critic.loss", &c.critic.loss, "distributional critic loss", -kInf, kInf,
+      {"critic.loss",
+       &c.critic.loss,
+       "distributional critic loss",
+       -kInf,
+       kInf,
        {"energy", "quantile_huber", "quantile_l1"}},
       {"critic.energy_samples", &c.critic.energy_samples,
        "energy loss: 0 = exact over all samples, > 0 = resample this many", 0, 100000},
       {"critic.huber_kappa", &c.critic.huber_kappa, "quantile Huber threshold", 1e-9, 1e9},
-      {"critic.sr_lambda", &c.critic.sr_lambda, "SR(lambda): 0 = 1-step, 1 = N-step targets", 0,
-       1},
+      {"critic.sr_lambda", &c.critic.sr_lambda, "SR(lambda): 0 = 1-step, 1 = N-step targets", 0, 1},
       {"ppo.epochs", &c.ppo.epochs, "passes over each rollout", 1, 1000},
       {"ppo.minibatches", &c.ppo.minibatches, "minibatches per epoch", 1, 100000},
       {"ppo.clip", &c.ppo.clip, "surrogate clip epsilon", 0, 10},
@@ -67,7 +83,11 @@ std::vector<Field> fields(TrainConfig& c) {
       {"ppo.clip_value_loss", &c.ppo.clip_value_loss, "clipped value loss (expected critic)"},
       {"ppo.max_grad_norm", &c.ppo.max_grad_norm, "gradient norm clip", 0, 1e9},
       {"ppo.learning_rate", &c.ppo.learning_rate, "Adam learning rate (initial)", 1e-9, 1},
-      {"ppo.schedule", &c.ppo.schedule, "learning-rate schedule", -kInf, kInf,
+      {"ppo.schedule",
+       &c.ppo.schedule,
+       "learning-rate schedule",
+       -kInf,
+       kInf,
        {"adaptive", "fixed"}},
       {"ppo.desired_kl", &c.ppo.desired_kl, "KL target of the adaptive schedule", 1e-9, 10},
       {"ppo.gamma", &c.ppo.gamma, "discount factor", 0, 1},
@@ -78,8 +98,7 @@ std::vector<Field> fields(TrainConfig& c) {
       {"runner.save_interval", &c.runner.save_interval, "iterations between numbered checkpoints",
        1, 1e9},
       {"runner.torch_threads", &c.runner.torch_threads, "LibTorch threads, 0 = all cores", 0, 256},
-      {"risky_bridge.goal_x", &rb.goal_x, "m, goal position on the x axis", 0.1, 1000},
-      {"risky_bridge.goal_radius", &rb.goal_radius, "m, goal radius", 0.01, 100},
+      {"risky_bridge.goal_x", &rb.goal_x, "m, the goal line x = goal_x", 0.1, 1000},
       {"risky_bridge.pit_x_min", &rb.pit_x_min, "m, pit start", 0, 1000},
       {"risky_bridge.pit_x_max", &rb.pit_x_max, "m, pit end", 0, 1000},
       {"risky_bridge.pit_half_width", &rb.pit_half_width, "m, pit half width in y", 0, 1000},
@@ -89,6 +108,7 @@ std::vector<Field> fields(TrainConfig& c) {
       {"risky_bridge.gust_push", &rb.gust_push, "m, lateral push of a gust", 0, 100},
       {"risky_bridge.start_noise", &rb.start_noise, "m, start offset range in y", 0, 100},
       {"risky_bridge.progress_reward", &rb.progress_reward, "reward per m gained", -1e6, 1e6},
+      {"risky_bridge.lane_speed", &rb.lane_speed, "speed factor in the safe lanes", 0.01, 1},
       {"risky_bridge.step_cost", &rb.step_cost, "cost per step", -1e6, 1e6},
       {"risky_bridge.goal_reward", &rb.goal_reward, "reward at the goal", -1e6, 1e6},
       {"risky_bridge.fall_penalty", &rb.fall_penalty, "penalty for falling", -1e6, 1e6},
@@ -186,8 +206,8 @@ void assign(const Field& f, const toml::node& node, const std::string& where) {
 void apply_table(std::vector<Field>& all, const toml::table& table, const std::string& prefix,
                  const std::string& source) {
   for (const auto& [name, node] : table) {
-    const std::string key = prefix.empty() ? std::string(name.str())
-                                           : prefix + "." + std::string(name.str());
+    const std::string key =
+        prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
     const auto field = std::find_if(all.begin(), all.end(), [&](auto& f) { return f.key == key; });
     if (field == all.end() && node.is_table()) {
       apply_table(all, *node.as_table(), key, source);

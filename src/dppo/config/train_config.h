@@ -36,9 +36,9 @@ struct CriticConfig {
   std::string kind = "quantile";  // expected (PPO) | quantile (DPPO)
   int num_quantiles = 50;
   std::string loss = "energy";  // energy | quantile_huber | quantile_l1 (quantile kind only)
-  int energy_samples = 0;       // 0 = exact over all quantiles; > 0 = resample this many (authors: 100)
+  int energy_samples = 0;  // 0 = exact over all quantiles; > 0 = resample this many (authors: 100)
   double huber_kappa = 1.0;
-  double sr_lambda = 1.0;       // SR(lambda) target mixing: 0 = 1-step, 1 = N-step
+  double sr_lambda = 1.0;  // SR(lambda) target mixing: 0 = 1-step, 1 = N-step
 };
 
 struct PpoConfig {
@@ -65,20 +65,20 @@ struct RunnerConfig {
 };
 
 struct RiskyBridgeConfig {
-  double goal_x = 6.0;           // m, goal on the x axis; start at the origin
-  double goal_radius = 0.4;      // m
-  double pit_x_min = 2.0;        // m, the pit spans x in [pit_x_min, pit_x_max]
-  double pit_x_max = 4.0;        // m
-  double pit_half_width = 1.25;  // m, and |y| < pit_half_width; the detour passes outside
+  double goal_x = 6.0;              // m, the goal line x = goal_x; start at the origin
+  double pit_x_min = 2.0;           // m, the pit spans x in [pit_x_min, pit_x_max]
+  double pit_x_max = 4.0;           // m
+  double pit_half_width = 1.25;     // m, and |y| < pit_half_width; the detour passes outside
   double bridge_half_width = 0.25;  // m, |y| below this inside the pit is the bridge
-  double max_step = 0.25;         // m per step (action norm is clipped to 1)
-  double gust_probability = 0.03;  // per step on the bridge
-  double gust_push = 0.5;          // m, lateral displacement of a gust
-  double start_noise = 0.1;        // m, uniform start offset in y
-  double progress_reward = 1.0;    // per m of distance to the goal gained
-  double step_cost = 0.5;          // per step
-  double goal_reward = 6.0;
-  double fall_penalty = 2.0;
+  double max_step = 0.25;           // m per step (action norm is clipped to 1)
+  double gust_probability = 0.03;   // per step on the bridge
+  double gust_push = 0.5;           // m, lateral displacement of a gust
+  double start_noise = 0.1;         // m, uniform start offset in y
+  double progress_reward = 1.0;     // per m of distance to the goal gained
+  double lane_speed = 0.6;          // speed factor in the safe lanes beside the pit
+  double step_cost = 0.3;           // per step
+  double goal_reward = 4.0;
+  double fall_penalty = 3.0;
   int max_steps = 60;  // timeout
 };
 

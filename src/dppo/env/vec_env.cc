@@ -59,8 +59,12 @@ void EnvPool::step_env(int i, const float* action) {
   running_return_[i] += result.reward;
   running_length_[i] += 1;
   if (result.terminated || result.timed_out) {
-    EpisodeRecord record{i, running_return_[i], running_length_[i], result.terminated,
-                         !result.terminated, std::vector<double>(spec_.episode_metrics.size())};
+    EpisodeRecord record{i,
+                         running_return_[i],
+                         running_length_[i],
+                         result.terminated,
+                         !result.terminated,
+                         std::vector<double>(spec_.episode_metrics.size())};
     env.episode_metrics(record.metrics.data());
     finished_[i].push_back(std::move(record));
     env.observe(&final_obs_[static_cast<size_t>(i) * spec_.num_obs]);

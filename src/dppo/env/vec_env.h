@@ -27,10 +27,10 @@ struct EnvSpec {
 // One finished episode.
 struct EpisodeRecord {
   int env = 0;
-  double episode_return = 0;  // undiscounted
-  int length = 0;             // steps
-  bool terminated = false;    // ended in a terminal state
-  bool timed_out = false;     // ended by the time limit
+  double episode_return = 0;    // undiscounted
+  int length = 0;               // steps
+  bool terminated = false;      // ended in a terminal state
+  bool timed_out = false;       // ended by the time limit
   std::vector<double> metrics;  // EnvSpec::episode_metrics, in order
 };
 
@@ -47,9 +47,9 @@ class VecEnv {
   // observation of the one that ended.
   virtual void step(std::span<const float> actions) = 0;
 
-  virtual std::span<const float> obs() const = 0;        // [num_envs, num_obs]
-  virtual std::span<const float> final_obs() const = 0;  // [num_envs, num_obs], where done
-  virtual std::span<const float> rewards() const = 0;    // [num_envs]
+  virtual std::span<const float> obs() const = 0;           // [num_envs, num_obs]
+  virtual std::span<const float> final_obs() const = 0;     // [num_envs, num_obs], where done
+  virtual std::span<const float> rewards() const = 0;       // [num_envs]
   virtual std::span<const uint8_t> terminated() const = 0;  // [num_envs]
   virtual std::span<const uint8_t> timed_out() const = 0;   // [num_envs]
   // Episodes finished since the last call, in env order.

@@ -23,8 +23,8 @@ std::vector<EpisodeRecord> run_episodes(LoadedPolicy& loaded, double beta, int e
   std::vector<bool> finished(episodes, false);
   int remaining = episodes;
   while (remaining > 0) {
-    const auto raw = torch::from_blob(const_cast<float*>(env->obs().data()),
-                                      {episodes, spec.num_obs});
+    const auto raw =
+        torch::from_blob(const_cast<float*>(env->obs().data()), {episodes, spec.num_obs});
     const auto actions = loaded.policy->action_mean(loaded.policy->normalize(raw)).contiguous();
     env->step({actions.data_ptr<float>(), static_cast<size_t>(actions.numel())});
     for (auto& e : env->take_finished_episodes()) {
@@ -54,9 +54,12 @@ std::string algorithm_name(const TrainConfig& config) {
 std::vector<double> default_sweep_betas(RiskMetric metric) {
   switch (metric) {
     case RiskMetric::kCvar:
-    case RiskMetric::kVar: return {0.1, 0.5, 1.0};
-    case RiskMetric::kWang: return {-1.5, -0.5, 0.0, 0.5, 1.5};
-    case RiskMetric::kNeutral: break;
+    case RiskMetric::kVar:
+      return {0.1, 0.5, 1.0};
+    case RiskMetric::kWang:
+      return {-1.5, -0.5, 0.0, 0.5, 1.5};
+    case RiskMetric::kNeutral:
+      break;
   }
   return {0.0};
 }
@@ -69,9 +72,15 @@ std::vector<RiskSweepRow> risk_sweep(LoadedPolicy& loaded, const std::vector<dou
     // the same seed for every beta: differences come from the policy, not from the gusts drawn
     const auto episodes_run = run_episodes(loaded, beta, episodes, seed);
     const EpisodeSummary s = summarize(episodes_run, spec.episode_metrics.size());
-    RiskSweepRow row{algorithm_name(loaded.config), loaded.config.risk.metric, beta, s.episodes,
-                     s.mean_return, s.mean_length, metric_or(spec, s, "fell", s.termination_rate),
-                     metric_or(spec, s, "took_bridge", -1.0), {}};
+    RiskSweepRow row{algorithm_name(loaded.config),
+                     loaded.config.risk.metric,
+                     beta,
+                     s.episodes,
+                     s.mean_return,
+                     s.mean_length,
+                     metric_or(spec, s, "fell", s.termination_rate),
+                     metric_or(spec, s, "took_bridge", -1.0),
+                     {}};
     for (size_t m = 0; m < spec.episode_metrics.size(); ++m) {
       row.task_metrics.emplace_back(spec.episode_metrics[m], s.metrics[m]);
     }
@@ -88,9 +97,8 @@ std::string format_table(const std::vector<RiskSweepRow>& rows) {
   out << line;
   for (const auto& r : rows) {
     std::snprintf(line, sizeof line, "%-12s %-8s %6.2f %8lld %11.3f %9.3f %11.3f %8.1f\n",
-                  r.algorithm.c_str(), r.metric.c_str(), r.beta,
-                  static_cast<long long>(r.episodes), r.mean_return, r.fall_rate, r.bridge_rate,
-                  r.mean_length);
+                  r.algorithm.c_str(), r.metric.c_str(), r.beta, static_cast<long long>(r.episodes),
+                  r.mean_return, r.fall_rate, r.bridge_rate, r.mean_length);
     out << line;
   }
   return out.str();

@@ -17,7 +17,7 @@ struct RiskSweepRow {
   int64_t episodes = 0;
   double mean_return = 0;
   double mean_length = 0;
-  double fall_rate = 0;    // the task's "fell" metric, else the early-termination rate
+  double fall_rate = 0;     // the task's "fell" metric, else the early-termination rate
   double bridge_rate = -1;  // the task's "took_bridge" metric, -1 where the task has none
   std::vector<std::pair<std::string, double>> task_metrics;
 };

@@ -9,12 +9,12 @@ ActorCriticImpl::ActorCriticImpl(const PolicyShape& shape, const PolicyConfig& c
     if (c != shape.beta_column || config.critic_sees_beta) columns.push_back(c);
   }
   critic_columns_ = torch::tensor(columns, torch::kLong);
-  actor = register_module("actor", GaussianActor(shape.num_obs, shape.num_actions,
-                                                 config.actor_hidden, config.activation,
-                                                 config.init_noise_std, config.min_noise_std));
-  critic = register_module("critic", make_mlp(static_cast<int64_t>(columns.size()),
-                                              config.critic_hidden, shape.critic_outputs,
-                                              config.activation));
+  actor = register_module(
+      "actor", GaussianActor(shape.num_obs, shape.num_actions, config.actor_hidden,
+                             config.activation, config.init_noise_std, config.min_noise_std));
+  critic =
+      register_module("critic", make_mlp(static_cast<int64_t>(columns.size()), config.critic_hidden,
+                                         shape.critic_outputs, config.activation));
   normalizer = register_module("normalizer", EmpiricalNormalizer(shape.num_obs));
 }
 

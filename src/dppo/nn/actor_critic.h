@@ -21,10 +21,10 @@ class ActorCriticImpl : public torch::nn::Module {
   ActorCriticImpl(const PolicyShape& shape, const PolicyConfig& config);
 
   const PolicyShape& shape() const { return shape_; }
-  torch::Tensor normalize(const torch::Tensor& raw_obs);     // [B, num_obs]
-  void update_normalizer(const torch::Tensor& raw_obs);      // no-op when normalisation is off
+  torch::Tensor normalize(const torch::Tensor& raw_obs);  // [B, num_obs]
+  void update_normalizer(const torch::Tensor& raw_obs);   // no-op when normalisation is off
   torch::Tensor action_mean(const torch::Tensor& obs) { return actor->mean(obs); }
-  torch::Tensor critic_values(const torch::Tensor& obs);     // [B, critic_outputs]
+  torch::Tensor critic_values(const torch::Tensor& obs);  // [B, critic_outputs]
 
   GaussianActor actor{nullptr};
   torch::nn::Sequential critic{nullptr};

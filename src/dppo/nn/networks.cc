@@ -26,8 +26,7 @@ torch::nn::Sequential make_mlp(int64_t inputs, const std::vector<int>& hidden, i
   return net;
 }
 
-EmpiricalNormalizerImpl::EmpiricalNormalizerImpl(int64_t size, double epsilon)
-    : epsilon_(epsilon) {
+EmpiricalNormalizerImpl::EmpiricalNormalizerImpl(int64_t size, double epsilon) : epsilon_(epsilon) {
   mean_ = register_buffer("mean", torch::zeros({size}));
   var_ = register_buffer("var", torch::ones({size}));
   count_ = register_buffer("count", torch::zeros({}, torch::kLong));
@@ -52,9 +51,8 @@ torch::Tensor EmpiricalNormalizerImpl::forward(const torch::Tensor& x) const {
 }
 
 GaussianActorImpl::GaussianActorImpl(int64_t inputs, int64_t actions,
-                                     const std::vector<int>& hidden,
-                                     const std::string& activation, double init_std,
-                                     double min_std)
+                                     const std::vector<int>& hidden, const std::string& activation,
+                                     double init_std, double min_std)
     : min_log_std_(std::log(std::max(min_std, 1e-8))) {
   net_ = register_module("net", make_mlp(inputs, hidden, actions, activation));
   log_std_ = register_parameter("log_std", torch::full({actions}, std::log(init_std)));

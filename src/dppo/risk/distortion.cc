@@ -18,20 +18,27 @@ RiskMetric parse_risk_metric(std::string_view name) {
 
 std::string to_string(RiskMetric metric) {
   switch (metric) {
-    case RiskMetric::kNeutral: return "neutral";
-    case RiskMetric::kWang: return "wang";
-    case RiskMetric::kCvar: return "cvar";
-    case RiskMetric::kVar: return "var";
+    case RiskMetric::kNeutral:
+      return "neutral";
+    case RiskMetric::kWang:
+      return "wang";
+    case RiskMetric::kCvar:
+      return "cvar";
+    case RiskMetric::kVar:
+      return "var";
   }
   return "?";
 }
 
 BetaRange default_training_range(RiskMetric metric) {
   switch (metric) {
-    case RiskMetric::kWang: return {-1.5, 1.5};
+    case RiskMetric::kWang:
+      return {-1.5, 1.5};
     case RiskMetric::kCvar:
-    case RiskMetric::kVar: return {0.05, 1.0};
-    case RiskMetric::kNeutral: break;
+    case RiskMetric::kVar:
+      return {0.05, 1.0};
+    case RiskMetric::kNeutral:
+      break;
   }
   return {0.0, 0.0};
 }
@@ -40,29 +47,38 @@ BetaRange valid_range(RiskMetric metric) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   switch (metric) {
     case RiskMetric::kCvar:
-    case RiskMetric::kVar: return {1e-6, 1.0};
+    case RiskMetric::kVar:
+      return {1e-6, 1.0};
     case RiskMetric::kWang:
-    case RiskMetric::kNeutral: break;
+    case RiskMetric::kNeutral:
+      break;
   }
   return {-kInf, kInf};
 }
 
 double neutral_beta(RiskMetric metric) {
   switch (metric) {
-    case RiskMetric::kCvar: return 1.0;
-    case RiskMetric::kVar: return 0.5;
+    case RiskMetric::kCvar:
+      return 1.0;
+    case RiskMetric::kVar:
+      return 0.5;
     case RiskMetric::kWang:
-    case RiskMetric::kNeutral: break;
+    case RiskMetric::kNeutral:
+      break;
   }
   return 0.0;
 }
 
 std::string sign_convention(RiskMetric metric) {
   switch (metric) {
-    case RiskMetric::kWang: return "wang: beta > 0 = risk-averse, beta < 0 = risk-seeking, 0 = neutral";
-    case RiskMetric::kCvar: return "cvar: beta in (0, 1], smaller = more risk-averse, 1 = neutral";
-    case RiskMetric::kVar: return "var: beta in (0, 1] is the quantile level, smaller = more averse";
-    case RiskMetric::kNeutral: break;
+    case RiskMetric::kWang:
+      return "wang: beta > 0 = risk-averse, beta < 0 = risk-seeking, 0 = neutral";
+    case RiskMetric::kCvar:
+      return "cvar: beta in (0, 1], smaller = more risk-averse, 1 = neutral";
+    case RiskMetric::kVar:
+      return "var: beta in (0, 1] is the quantile level, smaller = more averse";
+    case RiskMetric::kNeutral:
+      break;
   }
   return "neutral: beta has no effect on the value";
 }
@@ -73,10 +89,10 @@ double normal_quantile(double p) {
   if (p <= 0.0) return -std::numeric_limits<double>::infinity();
   if (p >= 1.0) return std::numeric_limits<double>::infinity();
   // rational approximation (P. J. Acklam), relative error 1.15e-9
-  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
                              1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
   static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                             6.680131188771972e+01,  -1.328068155288572e+01};
+                             6.680131188771972e+01, -1.328068155288572e+01};
   static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
                              -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
   static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
@@ -102,12 +118,15 @@ double normal_quantile(double p) {
 double distort(RiskMetric metric, double beta, double tau) {
   tau = std::clamp(tau, 0.0, 1.0);
   switch (metric) {
-    case RiskMetric::kNeutral: return tau;
+    case RiskMetric::kNeutral:
+      return tau;
     case RiskMetric::kWang:
       if (tau == 0.0 || tau == 1.0) return tau;
       return normal_cdf(normal_quantile(tau) + beta);
-    case RiskMetric::kCvar: return std::min(tau / beta, 1.0);
-    case RiskMetric::kVar: return tau >= beta ? 1.0 : 0.0;
+    case RiskMetric::kCvar:
+      return std::min(tau / beta, 1.0);
+    case RiskMetric::kVar:
+      return tau >= beta ? 1.0 : 0.0;
   }
   return tau;
 }
@@ -116,8 +135,8 @@ std::vector<double> distortion_weights(RiskMetric metric, double beta, int n) {
   if (n <= 0) throw std::invalid_argument("distortion_weights: n must be positive");
   const BetaRange valid = valid_range(metric);
   if (metric != RiskMetric::kNeutral && !(beta >= valid.min && beta <= valid.max)) {
-    throw std::invalid_argument("beta = " + std::to_string(beta) + " is outside the valid range of " +
-                                sign_convention(metric));
+    throw std::invalid_argument("beta = " + std::to_string(beta) +
+                                " is outside the valid range of " + sign_convention(metric));
   }
   std::vector<double> weights(n);
   // tau_k = k / n; VaR's step is placed at the first fraction that reaches beta

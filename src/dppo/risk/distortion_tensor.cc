@@ -12,14 +12,17 @@ namespace {
 torch::Tensor distort_fractions(RiskMetric metric, const torch::Tensor& tau,
                                 const torch::Tensor& beta) {
   switch (metric) {
-    case RiskMetric::kNeutral: return tau.expand({beta.size(0), tau.size(1)});
+    case RiskMetric::kNeutral:
+      return tau.expand({beta.size(0), tau.size(1)});
     case RiskMetric::kWang: {
       // Phi(Phi^-1(tau) + beta); tau = 0 and 1 give -inf and +inf, whose CDF is exactly 0 and 1
       const auto z = std::sqrt(2.0) * torch::erfinv(2.0 * tau - 1.0) + beta;
       return 0.5 * torch::erfc(-z / std::sqrt(2.0));
     }
-    case RiskMetric::kCvar: return torch::clamp_max(tau / beta, 1.0);
-    case RiskMetric::kVar: return (tau >= beta).to(torch::kFloat64);
+    case RiskMetric::kCvar:
+      return torch::clamp_max(tau / beta, 1.0);
+    case RiskMetric::kVar:
+      return (tau >= beta).to(torch::kFloat64);
   }
   return tau;
 }

@@ -193,6 +193,7 @@ void Loop::report(const Rollout& rollout, const std::vector<EpisodeRecord>& epis
 TrainResult train(const TrainConfig& config, const TrainOptions& options) {
   validate(config);
   if (config.runner.torch_threads > 0) torch::set_num_threads(config.runner.torch_threads);
+  torch::manual_seed(config.seed);  // network initialisation
   Loop loop(config, options);
   return loop.run();
 }

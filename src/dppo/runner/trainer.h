@@ -15,7 +15,7 @@ namespace dppo {
 
 struct TrainOptions {
   std::filesystem::path run_dir;
-  bool resume = false;                               // continue from run_dir/latest.pt
+  bool resume = false;                                // continue from run_dir/latest.pt
   const std::atomic<bool>* stop_requested = nullptr;  // checked between env steps
   bool print_progress = true;
 };

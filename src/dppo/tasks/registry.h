@@ -12,8 +12,9 @@
 namespace dppo {
 
 struct TaskOptions {
-  bool evaluation = false;     // deterministic evaluation setup (no randomisation beyond the task's)
-  std::optional<double> beta;  // fixed beta for every env; otherwise sampled from the training range
+  bool evaluation = false;  // deterministic evaluation setup (no randomisation beyond the task's)
+  std::optional<double>
+      beta;  // fixed beta for every env; otherwise sampled from the training range
 };
 
 std::vector<std::string> task_names();

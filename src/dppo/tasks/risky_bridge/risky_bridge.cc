@@ -6,7 +6,7 @@
 namespace dppo {
 
 namespace {
-constexpr double kMaxAbsY = 3.0;  // m, side walls of the world
+constexpr double kMaxAbsY = 2.5;  // m, side walls of the world
 }
 
 EnvSpec RiskyBridgeEnv::spec() { return {3, 2, 2, {"took_bridge", "fell", "reached_goal"}}; }
@@ -35,17 +35,23 @@ bool RiskyBridgeEnv::in_pit() const {
          std::abs(y_) < config_.pit_half_width;
 }
 
-double RiskyBridgeEnv::distance_to_goal() const { return std::hypot(config_.goal_x - x_, y_); }
+bool RiskyBridgeEnv::in_lane() const {
+  return x_ >= config_.pit_x_min && x_ <= config_.pit_x_max &&
+         std::abs(y_) >= config_.pit_half_width;
+}
+
+double RiskyBridgeEnv::distance_to_goal() const { return config_.goal_x - x_; }
 
 Env::StepResult RiskyBridgeEnv::step(const float* action, Rng& rng) {
   // move by at most max_step; non-finite actions count as standing still
-  double ax = std::isfinite(action[0]) ? action[0] : 0.0;
-  double ay = std::isfinite(action[1]) ? action[1] : 0.0;
+  double ax = std::isfinite(action[0]) ? std::clamp<double>(action[0], -1, 1) : 0.0;
+  double ay = std::isfinite(action[1]) ? std::clamp<double>(action[1], -1, 1) : 0.0;
   const double norm = std::hypot(ax, ay);
   if (norm > 1.0) ax /= norm, ay /= norm;
   const double before = distance_to_goal();
-  x_ = std::clamp(x_ + config_.max_step * ax, -1.0, config_.goal_x + 1.0);
-  y_ = std::clamp(y_ + config_.max_step * ay, -kMaxAbsY, kMaxAbsY);
+  const double step = config_.max_step * (in_lane() ? config_.lane_speed : 1.0);
+  x_ = std::clamp(x_ + step * ax, -1.0, config_.goal_x + 1.0);
+  y_ = std::clamp(y_ + step * ay, -kMaxAbsY, kMaxAbsY);
   ++steps_;
 
   // a gust may push the walker sideways while on the bridge
@@ -64,7 +70,7 @@ Env::StepResult RiskyBridgeEnv::step(const float* action, Rng& rng) {
     fell_ = true;
     result.reward -= static_cast<float>(config_.fall_penalty);
     result.terminated = true;
-  } else if (distance_to_goal() < config_.goal_radius) {
+  } else if (x_ >= config_.goal_x) {
     reached_ = true;
     result.reward += static_cast<float>(config_.goal_reward);
     result.terminated = true;

@@ -1,8 +1,8 @@
-// risky_bridge: a point mass walks from the origin to a goal on the x axis. A pit lies in between;
-// a narrow bridge crosses it straight, where random gusts sometimes push the walker into the pit
-// (episode over, goal reward lost), and a longer detour goes around it, with no risk. The bridge
-// has the higher mean return and the worse low tail, so risk-averse and risk-seeking policies
-// must take different routes.
+// risky_bridge: a point mass walks from the origin to a goal line x = goal_x. A pit lies in
+// between; a narrow bridge crosses it straight ahead, where random gusts sometimes push the walker
+// into the pit (episode over, goal reward lost); beside the pit, safe but slow (muddy) lanes let it
+// pass at the cost of a sideways detour and time. The bridge has the higher mean return and the
+// worse low tail, so risk-averse and risk-seeking policies must take different routes.
 //
 // Observation [x, y, beta]; action [dx, dy] in units of max_step (norm clipped to 1).
 // Episode metrics: took_bridge, fell, reached_goal (0 or 1 each).
@@ -29,6 +29,7 @@ class RiskyBridgeEnv final : public Env {
 
   bool on_bridge() const;
   bool in_pit() const;
+  bool in_lane() const;  // beside the pit, where walking is slower
 
  private:
   double distance_to_goal() const;

@@ -1,0 +1,147 @@
+// End-to-end runs of the real `dppo` program: train, resume, interrupt, eval, bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  const std::string command = std::string(DPPO_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer;
+  while (fgets(buffer.data(), buffer.size(), pipe)) output += buffer.data();
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const auto dir = fs::temp_directory_path() / ("dppo_cli_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+int count_lines(const fs::path& p) {
+  std::ifstream f(p);
+  int n = 0;
+  for (std::string line; std::getline(f, line);) ++n;
+  return n;
+}
+
+const std::string kTiny =
+    "--task risky_bridge --threads 1 --set env.num_envs=16 --set runner.steps_per_env=8 "
+    "--set critic.num_quantiles=8 --set policy.actor_hidden=[16] --set policy.critic_hidden=[16] ";
+
+TEST(Cli, TrainsResumesAndEvaluates) {
+  const auto dir = fresh_dir("train");
+  auto r = run("train " + kTiny + "--set runner.iterations=3 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "latest.pt"));
+  EXPECT_TRUE(fs::exists(dir / "checkpoint_3.pt"));
+  EXPECT_TRUE(fs::exists(dir / "config.toml"));
+  EXPECT_EQ(count_lines(dir / "metrics.jsonl"), 3);
+  EXPECT_NE(read(dir / "metrics.jsonl").find("\"value_loss\""), std::string::npos);
+
+  // a second fresh run into the same directory would overwrite it: refused
+  r = run("train " + kTiny + "--out " + dir.string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--resume"), std::string::npos) << r.output;
+
+  // resume continues the iteration count
+  r = run("train --resume --set runner.iterations=5 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("it     4/5"), std::string::npos) << r.output;
+  EXPECT_EQ(count_lines(dir / "metrics.jsonl"), 5);
+
+  const auto json = dir / "table.json";
+  r = run("eval --run " + dir.string() + " --episodes 20 --betas=-1,1 --out " + json.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string table = read(json);
+  for (const char* key : {"\"metric\"", "\"beta\"", "\"episodes\": 20", "\"mean_return\"",
+                          "\"fall_rate\"", "\"bridge_rate\""}) {
+    EXPECT_NE(table.find(key), std::string::npos) << key << " in " << table;
+  }
+}
+
+TEST(Cli, SameSeedOneThreadGivesTheSameRun) {
+  const auto a = fresh_dir("det_a"), b = fresh_dir("det_b");
+  const std::string args = "train " + kTiny + "--set runner.iterations=3 --out ";
+  ASSERT_EQ(run(args + a.string()).exit_code, 0);
+  ASSERT_EQ(run(args + b.string()).exit_code, 0);
+  const auto strip_time = [](std::string s) {
+    // metrics hold wall-clock fields; compare everything from "episodes" on
+    std::string out;
+    std::istringstream in(s);
+    for (std::string line; std::getline(in, line);) out += line.substr(line.find("\"episodes\""));
+    return out;
+  };
+  EXPECT_EQ(strip_time(read(a / "metrics.jsonl")), strip_time(read(b / "metrics.jsonl")));
+}
+
+TEST(Cli, InterruptKeepsTheLastCheckpointAndResumes) {
+  const auto dir = fresh_dir("interrupt");
+  const std::string command = std::string(DPPO_CLI) + " train " + kTiny +
+                              "--set runner.iterations=100000 --out " + dir.string() +
+                              " > /dev/null 2>&1 & pid=$!; "
+                              "while [ ! -f " +
+                              (dir / "latest.pt").string() +
+                              " ]; do sleep 0.1; done; kill -INT $pid; wait $pid; echo $?";
+  FILE* pipe = popen(command.c_str(), "r");
+  char buffer[64] = {};
+  ASSERT_TRUE(fgets(buffer, sizeof buffer, pipe));
+  pclose(pipe);
+  EXPECT_EQ(std::atoi(buffer), 130) << "a clean stop exits with 130";
+  const int lines = count_lines(dir / "metrics.jsonl");
+  ASSERT_GE(lines, 1);
+  const auto r = run("train --resume --set runner.iterations=" + std::to_string(lines + 1) +
+                     " --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(count_lines(dir / "metrics.jsonl"), lines + 1);
+}
+
+TEST(Cli, BadInputGivesClearErrors) {
+  const auto dir = fresh_dir("bad");
+  fs::create_directories(dir);
+  std::ofstream(dir / "bad.toml") << "[ppo]\nlearning_rat = 1\n";
+  auto r = run("train --config " + (dir / "bad.toml").string() + " --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("bad.toml: key 'ppo.learning_rat': unknown key"), std::string::npos)
+      << r.output;
+  r = run("train --task walker --out " + dir.string());
+  EXPECT_NE(r.output.find("unknown task 'walker'"), std::string::npos) << r.output;
+  r = run("eval --checkpoint " + (dir / "bad.toml").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("not a dppo checkpoint"), std::string::npos) << r.output;
+  r = run("train --set ppo.gamma=2 --out " + dir.string());
+  EXPECT_NE(r.output.find("--set: key 'ppo.gamma': value 2 is out of range"), std::string::npos)
+      << r.output;
+}
+
+TEST(Cli, HelpExplainsEveryCommand) {
+  for (const char* command : {"train", "eval", "config"}) {
+    const auto r = run(std::string(command) + " --help");
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_NE(r.output.find("--"), std::string::npos) << command;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,120 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "dppo/config/config_file.h"
+
+namespace dppo {
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, ReadsKeysIntoTheStructs) {
+  TrainConfig c;
+  apply_config_text(c,
+                    "seed = 7\n[ppo]\nlearning_rate = 3e-4\nepochs = 2\n[critic]\nloss = "
+                    "\"quantile_huber\"\n[policy]\nactor_hidden = [32, 16]\n",
+                    "a.toml");
+  EXPECT_EQ(c.seed, 7u);
+  EXPECT_DOUBLE_EQ(c.ppo.learning_rate, 3e-4);
+  EXPECT_EQ(c.ppo.epochs, 2);
+  EXPECT_EQ(c.critic.loss, "quantile_huber");
+  EXPECT_EQ(c.policy.actor_hidden, (std::vector<int>{32, 16}));
+}
+
+TEST(Config, UnknownKeyNamesFileKeyAndSuggestion) {
+  TrainConfig c;
+  const auto e = error_of([&] { apply_config_text(c, "[ppo]\nlearning_rat = 1e-3\n", "x.toml"); });
+  EXPECT_NE(e.find("x.toml"), std::string::npos) << e;
+  EXPECT_NE(e.find("'ppo.learning_rat'"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'ppo.learning_rate'"), std::string::npos) << e;
+}
+
+TEST(Config, WrongTypeNamesFileAndKey) {
+  TrainConfig c;
+  const auto e = error_of([&] { apply_config_text(c, "[ppo]\nepochs = \"five\"\n", "y.toml"); });
+  EXPECT_NE(e.find("y.toml: key 'ppo.epochs': expected an integer"), std::string::npos) << e;
+  const auto f = error_of([&] { apply_config_text(c, "[ppo]\nepochs = 2.5\n", "y.toml"); });
+  EXPECT_NE(f.find("expected an integer"), std::string::npos) << f;
+}
+
+TEST(Config, OutOfRangeAndBadChoiceNameTheKey) {
+  TrainConfig c;
+  const auto e = error_of([&] { apply_config_text(c, "[ppo]\ngamma = 1.5\n", "z.toml"); });
+  EXPECT_NE(e.find("z.toml: key 'ppo.gamma': value 1.5 is out of range [0, 1]"), std::string::npos)
+      << e;
+  const auto f = error_of([&] { apply_config_text(c, "[risk]\nmetric = \"wong\"\n", "z.toml"); });
+  EXPECT_NE(f.find("key 'risk.metric': 'wong' is not one of"), std::string::npos) << f;
+}
+
+TEST(Config, InvalidTomlNamesFileAndLine) {
+  TrainConfig c;
+  const auto e = error_of([&] { apply_config_text(c, "seed = 1\n[ppo\n", "w.toml"); });
+  EXPECT_NE(e.find("w.toml:2: invalid TOML"), std::string::npos) << e;
+}
+
+TEST(Config, MissingFileIsNamed) {
+  TrainConfig c;
+  const auto e = error_of([&] { apply_config_file(c, "/nonexistent/run.toml"); });
+  EXPECT_NE(e.find("/nonexistent/run.toml"), std::string::npos) << e;
+}
+
+TEST(Config, OverridesTakeTomlValuesAndBareWords) {
+  TrainConfig c;
+  apply_override(c, "risk.metric=cvar");
+  apply_override(c, "critic.sr_lambda=0.95");
+  apply_override(c, "risk.beta_range=[0.1, 0.9]");
+  EXPECT_EQ(c.risk.metric, "cvar");
+  EXPECT_DOUBLE_EQ(c.critic.sr_lambda, 0.95);
+  EXPECT_EQ(c.risk.beta_range, (std::vector<double>{0.1, 0.9}));
+  const auto e = error_of([&] { apply_override(c, "ppo.nope=1"); });
+  EXPECT_NE(e.find("--set: key 'ppo.nope'"), std::string::npos) << e;
+  EXPECT_FALSE(error_of([&] { apply_override(c, "novalue"); }).empty());
+}
+
+TEST(Config, BetaRangeIsCheckedAgainstTheMetric) {
+  TrainConfig c;
+  c.risk.metric = "cvar";
+  c.risk.beta_range = {-0.5, 1.0};
+  const auto e = error_of([&] { validate(c); });
+  EXPECT_NE(e.find("risk.beta_range"), std::string::npos) << e;
+  c.risk.beta_range = {};
+  EXPECT_NO_THROW(validate(c));
+}
+
+TEST(Config, TomlRoundTripReproducesTheConfig) {
+  TrainConfig c;
+  c.seed = 99;
+  c.critic.loss = "quantile_l1";
+  c.policy.critic_hidden = {7, 5, 3};
+  c.risk.beta_range = {-1.0, 0.25};
+  c.ppo.learning_rate = 1.2345e-4;
+  TrainConfig back;
+  apply_config_text(back, to_toml(c), "roundtrip");
+  EXPECT_EQ(to_toml(back), to_toml(c));
+  EXPECT_EQ(back.seed, 99u);
+  EXPECT_EQ(back.policy.critic_hidden, c.policy.critic_hidden);
+  EXPECT_DOUBLE_EQ(back.ppo.learning_rate, 1.2345e-4);
+}
+
+TEST(Config, ShippedConfigsAreValid) {
+  for (const auto& entry : std::filesystem::directory_iterator(DPPO_SOURCE_DIR "/configs")) {
+    if (entry.path().extension() != ".toml") continue;
+    TrainConfig c;
+    EXPECT_NO_THROW({
+      apply_config_file(c, entry.path().string());
+      validate(c);
+    }) << entry.path();
+  }
+}
+
+}  // namespace
+}  // namespace dppo
