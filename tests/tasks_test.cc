@@ -53,53 +53,72 @@ class RiskyBridgeTest : public testing::Test {
  protected:
   RiskyBridgeConfig config;
   Rng rng{1};
-  float forward[2] = {1, 0};
 };
 
-TEST_F(RiskyBridgeTest, WithoutGustsTheBridgeReachesTheGoal) {
-  config.gust_probability = 0;
-  config.start_noise = 0;
-  RiskyBridgeEnv env(config, {-1.5, 1.5}, 0.3);
-  env.reset(rng);
-  double total = 0;
-  Env::StepResult r;
+// Walks straight ahead from start_y without gusts; returns (steps, return, metrics).
+struct Walk {
   int steps = 0;
-  bool crossed_bridge = false;
+  double total = 0;
+  double metrics[3] = {};
+};
+Walk walk_straight(RiskyBridgeConfig config, double start_y, Rng& rng) {
+  config.start_y = start_y;
+  config.start_noise = 0;
+  RiskyBridgeEnv env(config, {-1.5, 1.5}, {true, 0.3});
+  env.reset(rng);
+  const float forward[2] = {1, 0};
+  Walk w;
+  Env::StepResult r;
   do {
     r = env.step(forward, rng);
-    total += r.reward;
-    crossed_bridge |= env.on_bridge();
-    ++steps;
+    w.total += r.reward;
+    ++w.steps;
   } while (!r.terminated && !r.timed_out);
-  // 6 m at 0.25 m per step: 24 steps, all progress, the step costs and the goal reward
-  EXPECT_EQ(steps, 24);
-  EXPECT_TRUE(crossed_bridge);
-  EXPECT_NEAR(total, 6.0 - 24 * config.step_cost + config.goal_reward, 1e-5);
-  double metrics[3];
-  env.episode_metrics(metrics);
-  EXPECT_EQ(metrics[0], 1);  // took_bridge
-  EXPECT_EQ(metrics[1], 0);  // fell
-  EXPECT_EQ(metrics[2], 1);  // reached_goal
-  float obs[3];
-  env.observe(obs);
-  EXPECT_FLOAT_EQ(obs[2], 0.3f);  // the fixed beta is observed
+  env.episode_metrics(w.metrics);
+  return w;
 }
 
-TEST_F(RiskyBridgeTest, CertainGustsPushIntoThePit) {
+TEST_F(RiskyBridgeTest, TheEdgeIsFastAndFarFromItIsSlow) {
+  config.gust_probability = 0;
+  // along the edge: full speed, 6 m at 0.25 m per step
+  const Walk edge = walk_straight(config, 0.0, rng);
+  EXPECT_EQ(edge.steps, 24);
+  EXPECT_NEAR(edge.total, 6.0 * config.progress_reward - 24 * config.step_cost + config.goal_reward,
+              1e-4);
+  EXPECT_EQ(edge.metrics[0], 1);  // took_bridge
+  EXPECT_EQ(edge.metrics[1], 0);  // fell
+  EXPECT_EQ(edge.metrics[2], 1);  // reached_goal
+  // at gust_push from the edge: half speed beside the pit, x in [2, 4] (x = 4 included)
+  const Walk far = walk_straight(config, 1.0, rng);
+  EXPECT_EQ(far.steps, 8 + 17 + 8);
+  EXPECT_EQ(far.metrics[0], 0);
+  EXPECT_EQ(far.metrics[2], 1);
+}
+
+TEST_F(RiskyBridgeTest, GustsPushEdgeWalkersIntoThePitButNotDistantOnes) {
   config.gust_probability = 1;
-  RiskyBridgeEnv env(config, {-1.5, 1.5}, std::nullopt);
+  const Walk edge = walk_straight(config, 0.1, rng);
+  EXPECT_EQ(edge.metrics[1], 1);  // fell
+  EXPECT_EQ(edge.metrics[2], 0);  // no goal
+  EXPECT_LT(edge.steps, 24);
+  // beyond gust_push no single gust reaches the pit, and the walker moves on between gusts only
+  // by its own steps: a walker at 1.9 m that never corrects drifts but stays out for 16 steps
+  config.gust_push = 0.1;
+  const Walk far = walk_straight(config, 1.9, rng);
+  EXPECT_EQ(far.metrics[1], 0);
+}
+
+TEST_F(RiskyBridgeTest, ObservesTheFixedBeta) {
+  RiskyBridgeEnv env(config, {-1.5, 1.5}, {true, 0.3});
   env.reset(rng);
-  Env::StepResult r;
-  for (int i = 0; i < 40 && !r.terminated; ++i) r = env.step(forward, rng);
-  EXPECT_TRUE(r.terminated);
-  double metrics[3];
-  env.episode_metrics(metrics);
-  EXPECT_EQ(metrics[1], 1);  // fell
-  EXPECT_EQ(metrics[2], 0);
+  float obs[3];
+  env.observe(obs);
+  EXPECT_FLOAT_EQ(obs[2], 0.3f);
+  EXPECT_NEAR(obs[1], config.start_y, config.start_noise);
 }
 
 TEST_F(RiskyBridgeTest, StandingStillTimesOut) {
-  RiskyBridgeEnv env(config, {-1.5, 1.5}, std::nullopt);
+  RiskyBridgeEnv env(config, {-1.5, 1.5}, {});
   env.reset(rng);
   float still[2] = {0, 0};
   Env::StepResult r;
@@ -110,7 +129,7 @@ TEST_F(RiskyBridgeTest, StandingStillTimesOut) {
 }
 
 TEST_F(RiskyBridgeTest, SampledBetaStaysInTheTrainingRange) {
-  RiskyBridgeEnv env(config, {-0.5, 0.25}, std::nullopt);
+  RiskyBridgeEnv env(config, {-0.5, 0.25}, {});
   float obs[3];
   for (int i = 0; i < 200; ++i) {
     env.reset(rng);

@@ -65,18 +65,20 @@ struct RunnerConfig {
 };
 
 struct RiskyBridgeConfig {
-  double goal_x = 6.0;              // m, the goal line x = goal_x; start at the origin
-  double pit_x_min = 2.0;           // m, the pit spans x in [pit_x_min, pit_x_max]
-  double pit_x_max = 4.0;           // m
-  double pit_half_width = 1.25;     // m, and |y| < pit_half_width; the detour passes outside
-  double bridge_half_width = 0.25;  // m, |y| below this inside the pit is the bridge
-  double max_step = 0.25;           // m per step (action norm is clipped to 1)
-  double gust_probability = 0.03;   // per step on the bridge
-  double gust_push = 0.5;           // m, lateral displacement of a gust
-  double start_noise = 0.1;         // m, uniform start offset in y
-  double progress_reward = 1.0;     // per m of distance to the goal gained
-  double lane_speed = 0.6;          // speed factor in the safe lanes beside the pit
-  double step_cost = 0.3;           // per step
+  double goal_x = 6.0;         // m, the goal line x = goal_x; start at x = 0
+  double pit_x_min = 2.0;      // m, the pit lies beside the walkway (y < 0) for x in
+  double pit_x_max = 4.0;      // m   [pit_x_min, pit_x_max]; elsewhere y = 0 is a wall
+  double walkway_width = 2.0;  // m, walkable y in [0, walkway_width]
+  double bridge_width = 0.25;  // m, the fast strip along the pit edge: "taking the bridge"
+  double max_step = 0.25;      // m per step at full speed (action clipped to [-1, 1]^2, norm 1)
+  double slow_speed = 0.5;     // speed factor at gust_push or more from the edge (linear closer)
+  double gust_probability = 0.04;       // per step beside the pit
+  double gust_push = 1.0;               // m, a gust pushes toward the pit by U(0, gust_push)
+  double start_y = 1.0;                 // m
+  double start_noise = 0.1;             // m, uniform start offset in y (evaluation)
+  double train_spawn_half_width = 0.8;  // m, uniform start offset in y while training
+  double progress_reward = 4.0;         // per m of x gained
+  double step_cost = 0.5;               // per step
   double goal_reward = 4.0;
   double fall_penalty = 3.0;
   int max_steps = 60;  // timeout

@@ -16,6 +16,9 @@ struct PolicyShape {
   int64_t critic_outputs = 1;  // 1 = expected value, N = quantiles
 };
 
+// The shape of the policy of a config on a task with these spaces.
+PolicyShape policy_shape(const TrainConfig& config, int num_obs, int num_actions, int beta_column);
+
 class ActorCriticImpl : public torch::nn::Module {
  public:
   ActorCriticImpl(const PolicyShape& shape, const PolicyConfig& config);

@@ -60,11 +60,6 @@ TrainingState read_state(torch::serialize::InputArchive& archive) {
 
 }  // namespace
 
-PolicyShape policy_shape(const TrainConfig& config, int num_obs, int num_actions, int beta_column) {
-  return {num_obs, num_actions, beta_column,
-          is_distributional(config) ? config.critic.num_quantiles : 1};
-}
-
 void save_checkpoint(const std::filesystem::path& path, const TrainConfig& config,
                      ActorCritic& policy, torch::optim::Optimizer& optimizer,
                      const torch::Generator& generator, const TrainingState& state) {

@@ -36,7 +36,4 @@ struct LoadedPolicy {
 };
 LoadedPolicy load_policy(const std::filesystem::path& path);
 
-// The shape of the policy of a config on its task.
-PolicyShape policy_shape(const TrainConfig& config, int num_obs, int num_actions, int beta_column);
-
 }  // namespace dppo

@@ -5,42 +5,39 @@
 
 namespace dppo {
 
-namespace {
-constexpr double kMaxAbsY = 2.5;  // m, side walls of the world
-}
-
 EnvSpec RiskyBridgeEnv::spec() { return {3, 2, 2, {"took_bridge", "fell", "reached_goal"}}; }
 
 RiskyBridgeEnv::RiskyBridgeEnv(const RiskyBridgeConfig& config, BetaRange beta_range,
-                               std::optional<double> fixed_beta)
-    : config_(config), beta_range_(beta_range), fixed_beta_(fixed_beta) {}
+                               const TaskOptions& options)
+    : config_(config),
+      beta_range_(beta_range),
+      fixed_beta_(options.beta),
+      evaluation_(options.evaluation) {}
 
 void RiskyBridgeEnv::reset(Rng& rng) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   x_ = 0.0;
-  y_ = config_.start_noise * (2.0 * unit(rng) - 1.0);
+  // training spawns spread across the walkway so that every lateral position keeps being explored
+  const double spread = evaluation_ ? config_.start_noise : config_.train_spawn_half_width;
+  y_ = std::clamp(config_.start_y + spread * (2.0 * unit(rng) - 1.0), 0.0, config_.walkway_width);
   beta_ = fixed_beta_ ? *fixed_beta_
                       : beta_range_.min + (beta_range_.max - beta_range_.min) * unit(rng);
   steps_ = 0;
   took_bridge_ = fell_ = reached_ = false;
 }
 
-bool RiskyBridgeEnv::on_bridge() const {
-  return x_ >= config_.pit_x_min && x_ <= config_.pit_x_max &&
-         std::abs(y_) < config_.bridge_half_width;
+bool RiskyBridgeEnv::beside_pit() const {
+  return x_ >= config_.pit_x_min && x_ <= config_.pit_x_max;
 }
 
-bool RiskyBridgeEnv::in_pit() const {
-  return x_ >= config_.pit_x_min && x_ <= config_.pit_x_max && !on_bridge() &&
-         std::abs(y_) < config_.pit_half_width;
-}
+bool RiskyBridgeEnv::on_bridge() const { return beside_pit() && y_ < config_.bridge_width; }
 
-bool RiskyBridgeEnv::in_lane() const {
-  return x_ >= config_.pit_x_min && x_ <= config_.pit_x_max &&
-         std::abs(y_) >= config_.pit_half_width;
+// full speed at the edge, falling linearly to slow_speed at gust_push from it
+double RiskyBridgeEnv::speed_factor() const {
+  if (!beside_pit()) return 1.0;
+  const double closeness = std::max(0.0, 1.0 - y_ / config_.gust_push);
+  return config_.slow_speed + (1.0 - config_.slow_speed) * closeness;
 }
-
-double RiskyBridgeEnv::distance_to_goal() const { return config_.goal_x - x_; }
 
 Env::StepResult RiskyBridgeEnv::step(const float* action, Rng& rng) {
   // move by at most max_step; non-finite actions count as standing still
@@ -48,25 +45,24 @@ Env::StepResult RiskyBridgeEnv::step(const float* action, Rng& rng) {
   double ay = std::isfinite(action[1]) ? std::clamp<double>(action[1], -1, 1) : 0.0;
   const double norm = std::hypot(ax, ay);
   if (norm > 1.0) ax /= norm, ay /= norm;
-  const double before = distance_to_goal();
-  const double step = config_.max_step * (in_lane() ? config_.lane_speed : 1.0);
+  const double step = config_.max_step * speed_factor();
+  const double x_before = x_;
   x_ = std::clamp(x_ + step * ax, -1.0, config_.goal_x + 1.0);
-  y_ = std::clamp(y_ + step * ay, -kMaxAbsY, kMaxAbsY);
+  // the walkway's inner side is a wall; its edge is a wall too except beside the pit
+  y_ = std::min(y_ + step * ay, config_.walkway_width);
+  if (!beside_pit()) y_ = std::max(y_, 0.0);
   ++steps_;
 
-  // a gust may push the walker sideways while on the bridge
-  if (on_bridge()) {
-    took_bridge_ = true;
+  // beside the pit a gust may push the walker toward it
+  if (beside_pit() && y_ >= 0.0) {
+    took_bridge_ |= on_bridge();
     std::uniform_real_distribution<double> unit(0.0, 1.0);
-    if (unit(rng) < config_.gust_probability) {
-      y_ += unit(rng) < 0.5 ? -config_.gust_push : config_.gust_push;
-    }
+    if (unit(rng) < config_.gust_probability) y_ -= config_.gust_push * unit(rng);
   }
 
   StepResult result;
-  result.reward = static_cast<float>(config_.progress_reward * (before - distance_to_goal()) -
-                                     config_.step_cost);
-  if (in_pit()) {
+  result.reward = static_cast<float>(config_.progress_reward * (x_ - x_before) - config_.step_cost);
+  if (y_ < 0.0) {
     fell_ = true;
     result.reward -= static_cast<float>(config_.fall_penalty);
     result.terminated = true;
@@ -97,7 +93,7 @@ std::unique_ptr<VecEnv> make_risky_bridge(const TrainConfig& config, const TaskO
   const auto& task = config.risky_bridge;
   return std::make_unique<EnvPool>(
       RiskyBridgeEnv::spec(),
-      [&] { return std::make_unique<RiskyBridgeEnv>(task, range, options.beta); }, num_envs,
+      [&] { return std::make_unique<RiskyBridgeEnv>(task, range, options); }, num_envs,
       config.env.num_threads);
 }
 

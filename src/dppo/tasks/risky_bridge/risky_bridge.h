@@ -1,11 +1,13 @@
-// risky_bridge: a point mass walks from the origin to a goal line x = goal_x. A pit lies in
-// between; a narrow bridge crosses it straight ahead, where random gusts sometimes push the walker
-// into the pit (episode over, goal reward lost); beside the pit, safe but slow (muddy) lanes let it
-// pass at the cost of a sideways detour and time. The bridge has the higher mean return and the
-// worse low tail, so risk-averse and risk-seeking policies must take different routes.
+// risky_bridge: a point mass walks along a walkway (y in [0, walkway_width]) from x = 0 to the goal
+// line x = goal_x. Beside the middle section the walkway borders a pit (y < 0), and the walkway is
+// fast along the edge (the "bridge", y < bridge_width) and slow far from it. There, gusts push the
+// walker toward the pit by a random distance: walking the edge is quicker (higher mean return) but
+// sometimes ends in the pit (episode over, goal reward lost), staying away from it is slow and
+// safe. The trade-off is continuous in y, so a policy can find it by local improvement, and
+// risk-averse and risk-seeking policies must walk differently.
 //
-// Observation [x, y, beta]; action [dx, dy] in units of max_step (norm clipped to 1).
-// Episode metrics: took_bridge, fell, reached_goal (0 or 1 each).
+// Observation [x, y, beta]; action [dx, dy] in units of max_step (clipped to the unit disc).
+// Episode metrics: took_bridge (walked the edge strip beside the pit), fell, reached_goal.
 #pragma once
 
 #include <memory>
@@ -19,24 +21,23 @@ namespace dppo {
 class RiskyBridgeEnv final : public Env {
  public:
   static EnvSpec spec();
-  RiskyBridgeEnv(const RiskyBridgeConfig& config, BetaRange beta_range,
-                 std::optional<double> fixed_beta);
+  RiskyBridgeEnv(const RiskyBridgeConfig& config, BetaRange beta_range, const TaskOptions& options);
 
   void reset(Rng& rng) override;
   StepResult step(const float* action, Rng& rng) override;
   void observe(float* obs) const override;
   void episode_metrics(double* out) const override;
 
+  bool beside_pit() const;
   bool on_bridge() const;
-  bool in_pit() const;
-  bool in_lane() const;  // beside the pit, where walking is slower
 
  private:
-  double distance_to_goal() const;
+  double speed_factor() const;
 
   RiskyBridgeConfig config_;
   BetaRange beta_range_;
   std::optional<double> fixed_beta_;
+  bool evaluation_;
   double x_ = 0, y_ = 0, beta_ = 0;
   int steps_ = 0;
   bool took_bridge_ = false, fell_ = false, reached_ = false;

@@ -1,0 +1,116 @@
+// Learner benchmarks at legged_gym scale: 4096 envs x 24 steps, 235 observations, 12 actions,
+// actor and critic [512, 256, 128], N = 200 quantiles, 5 epochs x 4 minibatches.
+//   build/bench/dppo_bench [--benchmark_filter=...]
+#include <ATen/CPUGeneratorImpl.h>
+#include <benchmark/benchmark.h>
+#include <torch/torch.h>
+
+#include <thread>
+
+#include "dppo/algo/ppo.h"
+#include "dppo/algo/value_losses.h"
+#include "dppo/util/openblas.h"
+
+namespace dppo {
+namespace {
+
+constexpr int64_t kEnvs = 4096, kSteps = 24, kObs = 235, kActions = 12, kQuantiles = 200;
+
+TrainConfig legged_gym_config(const std::string& critic, const std::string& loss) {
+  TrainConfig c;
+  c.policy.actor_hidden = c.policy.critic_hidden = {512, 256, 128};
+  c.critic.kind = critic;
+  c.critic.loss = loss;
+  c.critic.num_quantiles = kQuantiles;
+  return c;
+}
+
+// A rollout with random content of the right shapes.
+Rollout random_rollout(const PolicyShape& shape) {
+  Rollout r(kSteps, kEnvs, shape);
+  r.obs.normal_();
+  r.actions.normal_();
+  r.log_probs.normal_();
+  r.means.normal_();
+  r.beta.uniform_(-1.5, 1.5);
+  r.rewards.normal_();
+  r.terminated = (torch::rand({kSteps, kEnvs}) < 0.01).to(torch::kFloat);
+  r.timed_out = (torch::rand({kSteps, kEnvs}) < 0.005).to(torch::kFloat);
+  r.values.normal_();
+  r.at_timeout.normal_();
+  r.last_values.normal_();
+  return r;
+}
+
+void BM_Update(benchmark::State& state, const std::string& critic, const std::string& loss) {
+  const TrainConfig config = legged_gym_config(critic, loss);
+  const PolicyShape shape = policy_shape(config, kObs, kActions, kObs - 1);
+  ActorCritic policy(shape, config.policy);
+  Ppo ppo(policy, config);
+  Rollout rollout = random_rollout(shape);
+  auto generator = at::make_generator<at::CPUGeneratorImpl>(1);
+  ppo.compute_targets(rollout, generator);
+  for (auto _ : state) ppo.update(rollout, generator);
+  state.counters["samples_per_s"] = benchmark::Counter(
+      static_cast<double>(kEnvs * kSteps * config.ppo.epochs), benchmark::Counter::kIsRate);
+}
+
+void BM_ComputeTargets(benchmark::State& state, const std::string& critic) {
+  const TrainConfig config = legged_gym_config(critic, "energy");
+  const PolicyShape shape = policy_shape(config, kObs, kActions, kObs - 1);
+  ActorCritic policy(shape, config.policy);
+  Ppo ppo(policy, config);
+  Rollout rollout = random_rollout(shape);
+  auto generator = at::make_generator<at::CPUGeneratorImpl>(1);
+  for (auto _ : state) ppo.compute_targets(rollout, generator);
+}
+
+// One minibatch of value losses: the closed forms here against the pairwise definition.
+void BM_EnergyClosedForm(benchmark::State& state) {
+  const auto pred = torch::randn({state.range(0), kQuantiles}, torch::requires_grad());
+  const auto target = torch::randn({state.range(0), kQuantiles});
+  for (auto _ : state) energy_distance(pred, target).backward();
+}
+
+void BM_EnergyPairwise(benchmark::State& state) {
+  const auto pred = torch::randn({state.range(0), kQuantiles}, torch::requires_grad());
+  const auto target = torch::randn({state.range(0), kQuantiles});
+  const auto pairs = [](const torch::Tensor& a, const torch::Tensor& b) {
+    return (a.unsqueeze(2) - b.unsqueeze(1)).abs().mean({1, 2});
+  };
+  for (auto _ : state) {
+    (2 * pairs(pred, target) - pairs(pred, pred) - pairs(target, target)).mean().backward();
+  }
+}
+
+void BM_Gemm(benchmark::State& state) {
+  const int64_t n = state.range(0);
+  const auto a = torch::randn({n, n}), b = torch::randn({n, n});
+  for (auto _ : state) benchmark::DoNotOptimize(torch::mm(a, b));
+  state.counters["GFLOPS"] =
+      benchmark::Counter(2.0 * n * n * n * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+BENCHMARK(BM_Gemm)->Arg(1024)->Arg(2048)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ComputeTargets, expected, "expected")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ComputeTargets, quantile, "quantile")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EnergyClosedForm)->Arg(2048)->Arg(24576)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EnergyPairwise)->Arg(2048)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Update, ppo, "expected", "energy")->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_Update, dppo_energy, "quantile", "energy")
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_Update, dppo_quantile_huber, "quantile", "quantile_huber")
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+
+}  // namespace
+}  // namespace dppo
+
+int main(int argc, char** argv) {
+  dppo::ensure_openblas_coretype(argv);
+  torch::set_num_threads(static_cast<int>(std::thread::hardware_concurrency()));
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  return 0;
+}
