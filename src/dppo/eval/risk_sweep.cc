@@ -113,7 +113,13 @@ std::string to_json(const std::vector<RiskSweepRow>& rows) {
     out << "  {\"algorithm\": \"" << r.algorithm << "\", \"metric\": \"" << r.metric
         << "\", \"beta\": " << r.beta << ", \"episodes\": " << r.episodes
         << ", \"mean_return\": " << r.mean_return << ", \"fall_rate\": " << r.fall_rate
-        << ", \"bridge_rate\": " << r.bridge_rate << ", \"mean_length\": " << r.mean_length;
+        << ", \"bridge_rate\": ";
+    if (r.bridge_rate < 0) {
+      out << "null";  // the task has no bridge
+    } else {
+      out << r.bridge_rate;
+    }
+    out << ", \"mean_length\": " << r.mean_length;
     for (const auto& [name, value] : r.task_metrics) out << ", \"" << name << "\": " << value;
     out << "}" << (i + 1 < rows.size() ? "," : "") << "\n";
   }
