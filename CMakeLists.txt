@@ -13,12 +13,13 @@ find_package(mujoco REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ONNX REQUIRED)
 
 file(GLOB_RECURSE DPPO_SOURCES CONFIGURE_DEPENDS src/dppo/*.cc)
 add_library(dppo STATIC ${DPPO_SOURCES})
 target_include_directories(dppo PUBLIC src)
 target_link_libraries(dppo PUBLIC ${TORCH_LIBRARIES} mujoco::mujoco tomlplusplus::tomlplusplus
-                                  Threads::Threads)
+                                  Threads::Threads onnx onnx_proto)
 target_compile_options(dppo PUBLIC -Wall -Wextra -Wno-unused-parameter)
 # LibTorch headers cost ~15 s per file; one precompiled header serves the library, app and tests.
 target_precompile_headers(dppo PRIVATE <torch/torch.h>)

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   dppo::cli::add_train_command(app, g_stop_requested);
   dppo::cli::add_eval_command(app);
   dppo::cli::add_config_command(app);
+  dppo::cli::add_export_command(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

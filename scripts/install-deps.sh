@@ -6,15 +6,27 @@ packages=(
   libmujoco-dev libqhull-dev          # physics (MuJoCo's CMake config needs qhull)
   libtorch-dev libopenblas0-openmp    # networks; OpenBLAS replaces the slow reference BLAS
   libtomlplusplus-dev libcli11-dev    # configs and command line
+  libonnx-dev libprotobuf-dev         # ONNX export and its checker
   libgtest-dev libbenchmark-dev       # tests and benchmarks
 )
+sudo_cmd=""
+[ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -gt 0 ]; then
-  sudo_cmd=""
-  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
   $sudo_cmd apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq "${missing[@]}"
+fi
+
+# onnxruntime-node: an ONNX evaluator independent of dppo, for the export parity test
+# (--ignore-scripts skips an optional download; the package carries its CPU binary)
+if ! command -v npm >/dev/null; then
+  $sudo_cmd apt-get install -y -qq nodejs npm
+fi
+node_dir="$(dirname "$0")/../.deps/node"
+if [ ! -d "$node_dir/node_modules/onnxruntime-node" ]; then
+  mkdir -p "$node_dir"
+  npm install --silent --no-audit --no-fund --ignore-scripts --prefix "$node_dir" onnxruntime-node
 fi

@@ -24,6 +24,8 @@ class ActorCriticImpl : public torch::nn::Module {
   ActorCriticImpl(const PolicyShape& shape, const PolicyConfig& config);
 
   const PolicyShape& shape() const { return shape_; }
+  bool normalizes() const { return normalize_; }
+  const torch::Tensor& critic_columns() const { return critic_columns_; }
   torch::Tensor normalize(const torch::Tensor& raw_obs);  // [B, num_obs]
   void update_normalizer(const torch::Tensor& raw_obs);   // no-op when normalisation is off
   torch::Tensor action_mean(const torch::Tensor& obs) { return actor->mean(obs); }

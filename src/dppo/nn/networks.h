@@ -22,6 +22,7 @@ class EmpiricalNormalizerImpl : public torch::nn::Module {
   const torch::Tensor& mean() const { return mean_; }
   const torch::Tensor& var() const { return var_; }
   int64_t count() const { return count_.item<int64_t>(); }
+  double epsilon() const { return epsilon_; }
 
  private:
   double epsilon_;
@@ -35,6 +36,7 @@ class GaussianActorImpl : public torch::nn::Module {
   GaussianActorImpl(int64_t inputs, int64_t actions, const std::vector<int>& hidden,
                     const std::string& activation, double init_std, double min_std);
   torch::Tensor mean(const torch::Tensor& obs) { return net_->forward(obs); }
+  const torch::nn::Sequential& net() const { return net_; }
   torch::Tensor std() const;  // [actions]
   torch::Tensor log_prob(const torch::Tensor& mean, const torch::Tensor& actions) const;  // [B]
   torch::Tensor entropy() const;                                                          // []

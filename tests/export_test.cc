@@ -1,0 +1,230 @@
+#include <ATen/CPUGeneratorImpl.h>
+#include <gtest/gtest.h>
+#include <onnx/checker.h>
+#include <onnx/onnx_pb.h>
+#include <torch/script.h>
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "dppo/export/exported_policy.h"
+#include "dppo/runtime/policy_runtime.h"
+
+namespace dppo {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int64_t kObs = 6, kActions = 3, kBetaColumn = 2, kQuantiles = 5, kRows = 16;
+
+fs::path temp_dir() {
+  const auto dir = fs::temp_directory_path() / "dppo_export_test";
+  fs::create_directories(dir);
+  return dir;
+}
+
+// A policy with random weights and normaliser statistics, saved and reloaded like a trained one.
+LoadedPolicy random_policy(const std::string& activation) {
+  torch::manual_seed(5);
+  TrainConfig config;
+  config.policy.activation = activation;
+  config.policy.actor_hidden = {32, 16};
+  config.policy.critic_hidden = {24};
+  config.critic.num_quantiles = kQuantiles;
+  ActorCritic policy(policy_shape(config, kObs, kActions, kBetaColumn), config.policy);
+  policy->update_normalizer(torch::randn({256, kObs}) * 2.0 + 0.5);
+  torch::optim::Adam adam(policy->parameters());
+  auto generator = at::make_generator<at::CPUGeneratorImpl>(1);
+  const auto path = temp_dir() / ("policy_" + activation + ".pt");
+  save_checkpoint(path, config, policy, adam, generator, {});
+  return load_policy(path);
+}
+
+struct Inputs {
+  torch::Tensor obs;   // [rows, kObs - 1], beta left out
+  torch::Tensor beta;  // [rows, 1]
+  torch::Tensor full() const {
+    return torch::cat({obs.slice(1, 0, kBetaColumn), beta, obs.slice(1, kBetaColumn)}, 1);
+  }
+};
+
+Inputs random_inputs() {
+  Inputs in{torch::randn({kRows, kObs - 1}) * 3, torch::empty({kRows, 1})};
+  const std::vector<float> betas = {-1.5f, -0.5f, 0.f, 0.7f, 1.5f};
+  for (int64_t r = 0; r < kRows; ++r) in.beta[r][0] = betas[r % betas.size()];
+  return in;
+}
+
+void expect_close(const torch::Tensor& a, const torch::Tensor& b, const std::string& what) {
+  ASSERT_EQ(a.sizes(), b.sizes()) << what;
+  const double error = (a - b).abs().max().item<double>();
+  EXPECT_LT(error, 1e-5) << what << ": max abs difference " << error;
+}
+
+// Runs the ONNX model in onnxruntime (node), returns its outputs by name.
+std::map<std::string, torch::Tensor> run_onnxruntime(const fs::path& model, const Inputs& in) {
+  const auto input = temp_dir() / "onnx_in.txt", output = temp_dir() / "onnx_out.txt";
+  std::ofstream file(input);
+  file.precision(9);
+  file << kRows << " " << kObs - 1 << "\n";
+  for (int64_t r = 0; r < kRows; ++r) {
+    for (int64_t c = 0; c < kObs - 1; ++c) file << in.obs[r][c].item<float>() << " ";
+    file << in.beta[r][0].item<float>() << "\n";
+  }
+  file.close();
+  const std::string command = "NODE_PATH=" DPPO_SOURCE_DIR
+                              "/.deps/node/node_modules node " DPPO_SOURCE_DIR
+                              "/tests/onnx_eval.js " +
+                              model.string() + " " + input.string() + " " + output.string();
+  EXPECT_EQ(std::system(command.c_str()), 0) << "onnxruntime-node failed (scripts/install-deps.sh "
+                                                "installs it): "
+                                             << command;
+  std::map<std::string, torch::Tensor> outputs;
+  std::ifstream result(output);
+  for (std::string line; std::getline(result, line);) {
+    std::istringstream words(line);
+    std::string name;
+    int64_t rows, cols;
+    words >> name >> rows >> cols;
+    std::vector<float> values(rows * cols);
+    for (auto& v : values) words >> v;
+    outputs[name] = torch::tensor(values).reshape({rows, cols});
+  }
+  return outputs;
+}
+
+class ExportParity : public testing::TestWithParam<std::string> {};
+
+TEST_P(ExportParity, LibTorchTorchScriptOnnxAndRuntimeAgree) {
+  LoadedPolicy loaded = random_policy(GetParam());
+  const ExportedPolicy exported = extract_policy(loaded, /*with_critic=*/true);
+  const auto dir = temp_dir();
+  const auto ts = dir / "policy.ts", onnx_path = dir / "policy.onnx", rt = dir / "policy.bin";
+  write_torchscript(exported, ts.string());
+  write_onnx(exported, onnx_path.string());
+  ExportedPolicy actor_only = exported;
+  actor_only.critic.clear();
+  write_runtime_file(actor_only, rt.string());
+
+  const Inputs in = random_inputs();
+  torch::NoGradGuard no_grad;
+  const auto normalised = loaded.policy->normalize(in.full());
+  const auto reference = loaded.policy->action_mean(normalised);
+  const auto reference_quantiles = loaded.policy->critic_values(normalised);
+
+  // TorchScript, reloaded from the file
+  auto module = torch::jit::load(ts.string());
+  expect_close(module.forward({in.obs, in.beta}).toTensor(), reference, "torchscript action");
+  expect_close(module.get_method("quantiles")({in.obs, in.beta}).toTensor(), reference_quantiles,
+               "torchscript quantiles");
+
+  // the dependency-free runtime
+  auto runtime_policy = runtime::Policy::load(rt.string());
+  ASSERT_EQ(runtime_policy.num_inputs(), kObs - 1);
+  auto runtime_actions = torch::empty({kRows, kActions});
+  for (int64_t r = 0; r < kRows; ++r) {
+    const auto row = in.obs[r].contiguous();
+    runtime_policy.act(row.data_ptr<float>(), in.beta[r][0].item<float>(),
+                       runtime_actions[r].data_ptr<float>());
+  }
+  expect_close(runtime_actions, reference, "runtime action");
+
+  // ONNX: the checker accepts the file, and onnxruntime computes the same outputs
+  onnx::ModelProto model;
+  std::ifstream model_file(onnx_path, std::ios::binary);
+  ASSERT_TRUE(model.ParseFromIstream(&model_file));
+  EXPECT_NO_THROW(onnx::checker::check_model(model));
+  bool has_sign_convention = false;
+  for (const auto& entry : model.metadata_props()) {
+    has_sign_convention |= entry.key() == "sign_convention" && !entry.value().empty();
+  }
+  EXPECT_TRUE(has_sign_convention);
+  const auto outputs = run_onnxruntime(onnx_path, in);
+  ASSERT_TRUE(outputs.count("action") && outputs.count("quantiles"));
+  expect_close(outputs.at("action"), reference, "onnx action");
+  expect_close(outputs.at("quantiles"), reference_quantiles, "onnx quantiles");
+}
+
+INSTANTIATE_TEST_SUITE_P(Activations, ExportParity, testing::Values("elu", "relu", "tanh"));
+
+std::vector<uint8_t> runtime_bytes() {
+  ExportedPolicy exported = extract_policy(random_policy("elu"), false);
+  const auto path = temp_dir() / "fuzz.bin";
+  write_runtime_file(exported, path.string());
+  std::ifstream file(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+}
+
+std::string load_error(const std::vector<uint8_t>& bytes) {
+  try {
+    runtime::Policy::from_bytes(bytes);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RuntimeLoader, RejectsTruncatedCorruptedAndWrongVersionFiles) {
+  const auto good = runtime_bytes();
+  EXPECT_EQ(load_error(good), "");
+  auto truncated = good;
+  truncated.resize(good.size() - 7);
+  EXPECT_NE(load_error(truncated).find("truncated"), std::string::npos) << load_error(truncated);
+  auto corrupted = good;
+  corrupted[good.size() / 2] ^= 0x40;
+  EXPECT_NE(load_error(corrupted).find("checksum"), std::string::npos);
+  auto version = good;
+  version[8] = 2;  // version field, then a valid checksum: still refused
+  const uint32_t sum = runtime::fnv1a(version.data(), version.size() - 4);
+  std::memcpy(version.data() + version.size() - 4, &sum, 4);
+  EXPECT_NE(load_error(version).find("version 2"), std::string::npos) << load_error(version);
+  EXPECT_NE(load_error({'x', 'y'}).find("magic"), std::string::npos);
+}
+
+TEST(RuntimeLoader, FuzzedFilesAreRejectedWithoutCrashing) {
+  const auto good = runtime_bytes();
+  std::mt19937 rng(123);
+  int tried = 0, rejected = 0;
+  for (int i = 0; i < 20000; ++i, ++tried) {
+    auto bytes = good;
+    switch (rng() % 4) {
+      case 0:
+        bytes.resize(rng() % bytes.size());
+        break;  // truncate
+      case 1:   // flip bytes
+        for (int k = 0, n = 1 + rng() % 8; k < n; ++k)
+          bytes[rng() % bytes.size()] ^= 1 + rng() % 255;
+        break;
+      case 2: {  // overwrite a header word and repair the checksum, to reach the header checks
+        const size_t word = 8 + 4 * (rng() % 8);
+        const uint32_t value = rng() % 4 == 0 ? rng() : rng() % 70000;
+        std::memcpy(bytes.data() + word, &value, 4);
+        const uint32_t sum = runtime::fnv1a(bytes.data(), bytes.size() - 4);
+        std::memcpy(bytes.data() + bytes.size() - 4, &sum, 4);
+        break;
+      }
+      default:  // random garbage of random length
+        bytes.resize(rng() % 512);
+        for (auto& b : bytes) b = rng();
+    }
+    const bool same = bytes == good;
+    const std::string error = load_error(bytes);
+    if (!same) {
+      rejected += !error.empty();
+      // a changed header word can in rare cases describe another valid model: then it must run
+      if (error.empty()) {
+        auto policy = runtime::Policy::from_bytes(bytes);
+        std::vector<float> obs(policy.num_inputs(), 0.5f), action(policy.num_actions());
+        policy.act(obs.data(), 0.f, action.data());
+      }
+    }
+  }
+  std::cout << "runtime loader fuzz: " << tried << " inputs, " << rejected << " rejected\n";
+  EXPECT_GT(rejected, tried * 9 / 10);
+}
+
+}  // namespace
+}  // namespace dppo
