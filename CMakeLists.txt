@@ -38,3 +38,8 @@ find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_subdirectory(bench)
 endif()
+
+# the runtime example needs nothing but the standard library and the runtime header
+add_executable(runtime_control_loop examples/runtime_control_loop.cc)
+target_include_directories(runtime_control_loop PRIVATE src)
+set_target_properties(runtime_control_loop PROPERTIES RUNTIME_OUTPUT_DIRECTORY examples)

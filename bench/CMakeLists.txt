@@ -1,3 +1,7 @@
 add_executable(dppo_bench learner_bench.cc)
 target_link_libraries(dppo_bench PRIVATE dppo benchmark::benchmark)
 target_precompile_headers(dppo_bench REUSE_FROM dppo)
+
+# the runtime on its own: no LibTorch, as on a robot
+add_executable(runtime_bench runtime_bench.cc)
+target_include_directories(runtime_bench PRIVATE ${CMAKE_SOURCE_DIR}/src)

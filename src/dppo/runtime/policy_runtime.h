@@ -77,9 +77,7 @@ class Policy {
       const uint32_t in = widths_[l], n = widths_[l + 1];
       const float* bias = w + static_cast<size_t>(n) * in;
       for (uint32_t o = 0; o < n; ++o) {
-        const float* row = w + static_cast<size_t>(o) * in;
-        float sum = bias[o];
-        for (uint32_t i = 0; i < in; ++i) sum += row[i] * x[i];
+        const float sum = bias[o] + dot(w + static_cast<size_t>(o) * in, x, in);
         out[o] = l + 1 < layers ? activate(sum) : sum;
       }
       w = bias + n;
@@ -157,6 +155,19 @@ class Policy {
       return v;
     }
   };
+
+  // eight independent partial sums, so that the compiler can keep them in one vector register
+  static float dot(const float* a, const float* b, uint32_t n) {
+    float partial[8] = {};
+    uint32_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      for (int k = 0; k < 8; ++k) partial[k] += a[i + k] * b[i + k];
+    }
+    float sum = 0.f;
+    for (; i < n; ++i) sum += a[i] * b[i];
+    for (float p : partial) sum += p;
+    return sum;
+  }
 
   float activate(float x) const {
     switch (activation_) {
