@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "dppo/config/config_file.h"
 #include "dppo/eval/risk_sweep.h"
 
 namespace dppo::cli {
@@ -19,6 +20,7 @@ struct EvalArgs {
   uint64_t seed = 12345;
   std::string out;
   int threads = 0;
+  std::vector<std::string> overrides;
 };
 
 int run_eval(const EvalArgs& args) {
@@ -29,6 +31,8 @@ int run_eval(const EvalArgs& args) {
                                          ? std::filesystem::path(args.run) / "latest.pt"
                                          : std::filesystem::path(args.checkpoint);
   auto loaded = load_policy(path);
+  for (const auto& o : args.overrides) apply_override(loaded.config, o);
+  validate(loaded.config);
   if (args.threads > 0) {
     loaded.config.env.num_threads = args.threads;
     torch::set_num_threads(args.threads);
@@ -66,6 +70,9 @@ void add_eval_command(CLI::App& app) {
   command->add_option("--seed", args->seed, "seed of the evaluation episodes");
   command->add_option("--out", args->out, "also write the table as JSON to this file");
   command->add_option("--threads", args->threads, "threads for env stepping and LibTorch");
+  command->add_option("--set", args->overrides,
+                      "override a key of the run's config for evaluation, e.g. a task parameter")
+      ->take_all();
   command->callback([args] {
     const int rc = report_errors([&] { return run_eval(*args); });
     if (rc) throw CLI::RuntimeError(rc);
