@@ -70,8 +70,9 @@ void add_eval_command(CLI::App& app) {
   command->add_option("--seed", args->seed, "seed of the evaluation episodes");
   command->add_option("--out", args->out, "also write the table as JSON to this file");
   command->add_option("--threads", args->threads, "threads for env stepping and LibTorch");
-  command->add_option("--set", args->overrides,
-                      "override a key of the run's config for evaluation, e.g. a task parameter")
+  command
+      ->add_option("--set", args->overrides,
+                   "override a key of the run's config for evaluation, e.g. a task parameter")
       ->take_all();
   command->callback([args] {
     const int rc = report_errors([&] { return run_eval(*args); });

@@ -18,8 +18,12 @@ std::vector<uint8_t> random_policy_file(const std::vector<uint32_t>& widths) {
   const auto put = [&](const void* p, size_t n) {
     bytes.insert(bytes.end(), static_cast<const uint8_t*>(p), static_cast<const uint8_t*>(p) + n);
   };
-  const uint32_t header[] = {dppo::runtime::kVersion, widths.front(), widths.back(),
-                             widths.front() - 1, 0, static_cast<uint32_t>(widths.size() - 1)};
+  const uint32_t header[] = {dppo::runtime::kVersion,
+                             widths.front(),
+                             widths.back(),
+                             widths.front() - 1,
+                             0,
+                             static_cast<uint32_t>(widths.size() - 1)};
   put(header, sizeof header);
   put(widths.data(), 4 * widths.size());
   std::mt19937 rng(1);
@@ -45,15 +49,16 @@ int main() {
     obs[i % obs.size()] += 0.001f;
     const auto start = std::chrono::steady_clock::now();
     policy.act(obs.data(), 0.5f, action.data());
-    micros.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() -
-                                                               start)
-                         .count());
+    micros.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+            .count());
   }
   micros.erase(micros.begin(), micros.begin() + 1000);  // warm-up
   std::sort(micros.begin(), micros.end());
-  std::printf("runtime act() [236 -> 512 -> 256 -> 128 -> 12], %zu calls: median %.1f us, p99 "
-              "%.1f us, max %.1f us (action[0] = %f)\n",
-              micros.size(), micros[micros.size() / 2], micros[micros.size() * 99 / 100],
-              micros.back(), action[0]);
+  std::printf(
+      "runtime act() [236 -> 512 -> 256 -> 128 -> 12], %zu calls: median %.1f us, p99 "
+      "%.1f us, max %.1f us (action[0] = %f)\n",
+      micros.size(), micros[micros.size() / 2], micros[micros.size() * 99 / 100], micros.back(),
+      action[0]);
   return 0;
 }

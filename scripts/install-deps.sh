@@ -7,6 +7,7 @@ packages=(
   libtorch-dev libopenblas0-openmp    # networks; OpenBLAS replaces the slow reference BLAS
   libtomlplusplus-dev libcli11-dev    # configs and command line
   libonnx-dev libprotobuf-dev         # ONNX export and its checker
+  python3-torch                       # the export tests load TorchScript in Python too
   libgtest-dev libbenchmark-dev       # tests and benchmarks
 )
 sudo_cmd=""

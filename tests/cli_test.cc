@@ -80,6 +80,16 @@ TEST(Cli, TrainsResumesAndEvaluates) {
                           "\"fall_rate\"", "\"bridge_rate\""}) {
     EXPECT_NE(table.find(key), std::string::npos) << key << " in " << table;
   }
+
+  for (const char* format : {"torchscript", "onnx", "runtime"}) {
+    const auto file = dir / (std::string("policy.") + format);
+    r = run("export --run " + dir.string() + " --format " + format + " --out " + file.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_GT(fs::file_size(file), 100u) << format;
+  }
+  r = run("export --run " + dir.string() + " --format runtime --with-critic --out x.bin");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("actor only"), std::string::npos) << r.output;
 }
 
 TEST(Cli, SameSeedOneThreadGivesTheSameRun) {
@@ -137,7 +147,7 @@ TEST(Cli, BadInputGivesClearErrors) {
 }
 
 TEST(Cli, HelpExplainsEveryCommand) {
-  for (const char* command : {"train", "eval", "config"}) {
+  for (const char* command : {"train", "eval", "config", "export"}) {
     const auto r = run(std::string(command) + " --help");
     EXPECT_EQ(r.exit_code, 0);
     EXPECT_NE(r.output.find("--"), std::string::npos) << command;

@@ -64,8 +64,9 @@ void expect_close(const torch::Tensor& a, const torch::Tensor& b, const std::str
   EXPECT_LT(error, 1e-5) << what << ": max abs difference " << error;
 }
 
-// Runs the ONNX model in onnxruntime (node), returns its outputs by name.
-std::map<std::string, torch::Tensor> run_onnxruntime(const fs::path& model, const Inputs& in) {
+// Runs an evaluator program on the inputs (format of tests/onnx_eval.js), returns its outputs.
+std::map<std::string, torch::Tensor> run_evaluator(const std::string& program,
+                                                   const fs::path& model, const Inputs& in) {
   const auto input = temp_dir() / "onnx_in.txt", output = temp_dir() / "onnx_out.txt";
   std::ofstream file(input);
   file.precision(9);
@@ -75,13 +76,10 @@ std::map<std::string, torch::Tensor> run_onnxruntime(const fs::path& model, cons
     file << in.beta[r][0].item<float>() << "\n";
   }
   file.close();
-  const std::string command = "NODE_PATH=" DPPO_SOURCE_DIR
-                              "/.deps/node/node_modules node " DPPO_SOURCE_DIR
-                              "/tests/onnx_eval.js " +
-                              model.string() + " " + input.string() + " " + output.string();
-  EXPECT_EQ(std::system(command.c_str()), 0) << "onnxruntime-node failed (scripts/install-deps.sh "
-                                                "installs it): "
-                                             << command;
+  const std::string command =
+      program + " " + model.string() + " " + input.string() + " " + output.string();
+  EXPECT_EQ(std::system(command.c_str()), 0)
+      << "evaluator failed (scripts/install-deps.sh installs it): " << command;
   std::map<std::string, torch::Tensor> outputs;
   std::ifstream result(output);
   for (std::string line; std::getline(result, line);) {
@@ -121,6 +119,13 @@ TEST_P(ExportParity, LibTorchTorchScriptOnnxAndRuntimeAgree) {
   expect_close(module.get_method("quantiles")({in.obs, in.beta}).toTensor(), reference_quantiles,
                "torchscript quantiles");
 
+  // TorchScript in Python
+  const auto python =
+      run_evaluator("/usr/bin/python3 " DPPO_SOURCE_DIR "/tests/torchscript_eval.py", ts, in);
+  ASSERT_TRUE(python.count("action") && python.count("quantiles"));
+  expect_close(python.at("action"), reference, "python torchscript action");
+  expect_close(python.at("quantiles"), reference_quantiles, "python torchscript quantiles");
+
   // the dependency-free runtime
   auto runtime_policy = runtime::Policy::load(rt.string());
   ASSERT_EQ(runtime_policy.num_inputs(), kObs - 1);
@@ -142,7 +147,10 @@ TEST_P(ExportParity, LibTorchTorchScriptOnnxAndRuntimeAgree) {
     has_sign_convention |= entry.key() == "sign_convention" && !entry.value().empty();
   }
   EXPECT_TRUE(has_sign_convention);
-  const auto outputs = run_onnxruntime(onnx_path, in);
+  const auto outputs =
+      run_evaluator("NODE_PATH=" DPPO_SOURCE_DIR "/.deps/node/node_modules node " DPPO_SOURCE_DIR
+                    "/tests/onnx_eval.js",
+                    onnx_path, in);
   ASSERT_TRUE(outputs.count("action") && outputs.count("quantiles"));
   expect_close(outputs.at("action"), reference, "onnx action");
   expect_close(outputs.at("quantiles"), reference_quantiles, "onnx quantiles");
