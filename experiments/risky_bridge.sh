@@ -4,7 +4,7 @@
 #   experiments/risky_bridge.sh [OUT_DIR]      (default runs/experiments/risky_bridge)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-out="${1:-runs/experiments/risky_bridge}"
+out="${1:-runs/experiments/risky_bridge_v2}"
 mkdir -p "$out"
 dppo=build/dppo
 

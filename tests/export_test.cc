@@ -5,6 +5,7 @@
 #include <torch/script.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -20,8 +21,12 @@ namespace fs = std::filesystem;
 
 constexpr int64_t kObs = 6, kActions = 3, kBetaColumn = 2, kQuantiles = 5, kRows = 16;
 
+// One directory per test: ctest runs tests in parallel processes.
 fs::path temp_dir() {
-  const auto dir = fs::temp_directory_path() / "dppo_export_test";
+  const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+  std::replace(name.begin(), name.end(), '/', '_');
+  const auto dir = fs::temp_directory_path() / "dppo_export_test" / name;
   fs::create_directories(dir);
   return dir;
 }

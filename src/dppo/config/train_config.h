@@ -69,7 +69,7 @@ struct RiskyBridgeConfig {
   double pit_x_min = 2.0;      // m, the pit lies beside the walkway (y < 0) for x in
   double pit_x_max = 4.0;      // m   [pit_x_min, pit_x_max]; elsewhere y = 0 is a wall
   double walkway_width = 2.0;  // m, walkable y in [0, walkway_width]
-  double bridge_width = 0.25;  // m, the fast strip along the pit edge: "taking the bridge"
+  double bridge_width = 0.5;   // m, the fast strip along the pit edge: "taking the bridge"
   double max_step = 0.25;      // m per step at full speed (action clipped to [-1, 1]^2, norm 1)
   double slow_speed = 0.5;     // speed factor at gust_push or more from the edge (linear closer)
   double gust_probability = 0.04;       // per step beside the pit
