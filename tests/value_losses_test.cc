@@ -124,3 +124,18 @@ TEST(ValueLosses, ShapeMismatchIsAnError) {
 
 }  // namespace
 }  // namespace dppo
+
+namespace dppo {
+namespace {
+
+TEST(EnergyDistance, Float32IsAccurateForLargeReturns) {
+  // training runs in float32: centring keeps the prefix sums small even for returns near 1000
+  const auto x = torch::randn({64, 200}, torch::kFloat64) * 3 + 1000;
+  const auto y = torch::randn({64, 200}, torch::kFloat64) * 5 + 1001;
+  const double reference = energy_distance(x, y).item<double>();
+  const double single = energy_distance(x.to(torch::kFloat), y.to(torch::kFloat)).item<double>();
+  EXPECT_NEAR(single, reference, 1e-4 * std::abs(reference));
+}
+
+}  // namespace
+}  // namespace dppo

@@ -27,16 +27,17 @@ SortedTargets sort_targets(const torch::Tensor& target) {
           y.size(1)};
 }
 
-// Centre both sets on the target mean (every loss here is shift invariant) and use float64, so
-// prefix sums of large returns do not cancel; returns (pred, target) prepared that way.
+// Centre both sets on the target mean (every loss here is shift invariant), so that prefix sums
+// of large returns do not cancel; `dtype` is float64 where squares are summed.
 std::pair<torch::Tensor, torch::Tensor> centred(const torch::Tensor& pred,
-                                                const torch::Tensor& target) {
+                                                const torch::Tensor& target,
+                                                torch::ScalarType dtype) {
   TORCH_CHECK(pred.dim() == 2 && target.dim() == 2 && pred.size(0) == target.size(0),
               "value loss: expected pred [B, N] and target [B, M] with the same B, got ",
               pred.sizes(), " and ", target.sizes());
-  const auto y = target.detach().to(torch::kFloat64);
+  const auto y = target.detach().to(dtype);
   const auto shift = y.mean(1, true);
-  return {pred.to(torch::kFloat64) - shift, y - shift};
+  return {pred.to(dtype) - shift, y - shift};
 }
 
 // E|X - X'| of each row from its sorted values: (2 / n^2) sum_i (2 i - n - 1) x_(i), i = 1..n.
@@ -54,7 +55,7 @@ torch::Tensor quantile_fractions(int64_t n, const torch::TensorOptions& options)
 }  // namespace
 
 torch::Tensor energy_distance(const torch::Tensor& pred, const torch::Tensor& target) {
-  const auto [x, y] = centred(pred, target);
+  const auto [x, y] = centred(pred, target, pred.scalar_type());
   const auto t = sort_targets(y);
   // sum_j |x_i - y_j| = x_i (2 k - M) - 2 S(k) + S(M), k = #{y_j < x_i}
   const auto k = t.rank(x);
@@ -68,7 +69,7 @@ torch::Tensor energy_distance(const torch::Tensor& pred, const torch::Tensor& ta
 torch::Tensor quantile_huber_loss(const torch::Tensor& pred, const torch::Tensor& target,
                                   double kappa) {
   TORCH_CHECK(kappa > 0, "quantile_huber_loss: kappa must be positive");
-  const auto [theta, y] = centred(pred, target);
+  const auto [theta, y] = centred(pred, target, torch::kFloat64);
   const auto t = sort_targets(y);
   // region boundaries among the sorted targets: y < theta - kappa | < theta | <= theta + kappa |
   // above
@@ -96,7 +97,7 @@ torch::Tensor quantile_huber_loss(const torch::Tensor& pred, const torch::Tensor
 }
 
 torch::Tensor quantile_l1_loss(const torch::Tensor& pred, const torch::Tensor& target) {
-  const auto [theta, y] = centred(pred, target);
+  const auto [theta, y] = centred(pred, target, pred.scalar_type());
   const auto t = sort_targets(y);
   // (1 - tau) sum_{y < theta} (theta - y) + tau sum_{y >= theta} (y - theta)
   const auto k = t.rank(theta);
