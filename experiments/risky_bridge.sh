@@ -23,3 +23,4 @@ cat "$out/times.txt"
 for run in wang_seed1 wang_seed2 wang_seed3 cvar_seed1 ppo_seed1; do
   $dppo eval --run "$out/$run" --episodes 500 --out "$out/$run.json" | tail -n +2
 done
+python3 experiments/check_risk_table.py "$out"/wang_seed*.json "$out"/cvar_seed1.json
