@@ -22,6 +22,15 @@ struct ConfigOptions {
   TrainConfig resolve(const std::string& base_file = "") const;
 };
 
+// --checkpoint FILE or --run DIR (meaning DIR/latest.pt): exactly one.
+struct CheckpointOptions {
+  std::string checkpoint;
+  std::string run;
+
+  void add_to(CLI::App& command);
+  std::string path() const;  // throws unless exactly one was given
+};
+
 void add_train_command(CLI::App& app, const std::atomic<bool>& stop_requested);
 void add_eval_command(CLI::App& app);
 void add_config_command(CLI::App& app);

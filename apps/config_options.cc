@@ -33,6 +33,18 @@ TrainConfig ConfigOptions::resolve(const std::string& base_file) const {
   return config;
 }
 
+void CheckpointOptions::add_to(CLI::App& command) {
+  command.add_option("--checkpoint", checkpoint, "checkpoint file (.pt)");
+  command.add_option("--run", run, "run directory (uses DIR/latest.pt)");
+}
+
+std::string CheckpointOptions::path() const {
+  if (checkpoint.empty() == run.empty()) {
+    throw std::runtime_error("give exactly one of --checkpoint FILE or --run DIR");
+  }
+  return checkpoint.empty() ? run + "/latest.pt" : checkpoint;
+}
+
 int report_errors(const std::function<int()>& body) {
   try {
     return body();

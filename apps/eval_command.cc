@@ -13,8 +13,7 @@ namespace dppo::cli {
 namespace {
 
 struct EvalArgs {
-  std::string checkpoint;
-  std::string run;
+  CheckpointOptions source;
   std::vector<double> betas;
   int episodes = 500;
   uint64_t seed = 12345;
@@ -24,12 +23,7 @@ struct EvalArgs {
 };
 
 int run_eval(const EvalArgs& args) {
-  if (args.checkpoint.empty() == args.run.empty()) {
-    throw std::runtime_error("give exactly one of --checkpoint FILE or --run DIR");
-  }
-  const std::filesystem::path path = args.checkpoint.empty()
-                                         ? std::filesystem::path(args.run) / "latest.pt"
-                                         : std::filesystem::path(args.checkpoint);
+  const std::filesystem::path path = args.source.path();
   auto loaded = load_policy(path);
   for (const auto& o : args.overrides) apply_override(loaded.config, o);
   validate(loaded.config);
@@ -59,8 +53,7 @@ void add_eval_command(CLI::App& app) {
       "Evaluate a trained policy deterministically at fixed beta values (risk sweep): mean "
       "return, fall rate and task metrics, one episode per env.");
   auto args = std::make_shared<EvalArgs>();
-  command->add_option("--checkpoint", args->checkpoint, "checkpoint file (.pt)");
-  command->add_option("--run", args->run, "run directory (uses DIR/latest.pt)");
+  args->source.add_to(*command);
   command
       ->add_option("--betas", args->betas,
                    "comma-separated betas (default: wang -1.5,-0.5,0,0.5,1.5; cvar 0.1,0.5,1)")

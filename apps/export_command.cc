@@ -9,23 +9,17 @@ namespace dppo::cli {
 namespace {
 
 struct ExportArgs {
-  std::string checkpoint;
-  std::string run;
+  CheckpointOptions source;
   std::string format;
   std::string out;
   bool with_critic = false;
 };
 
 int run_export(const ExportArgs& args) {
-  if (args.checkpoint.empty() == args.run.empty()) {
-    throw std::runtime_error("give exactly one of --checkpoint FILE or --run DIR");
-  }
   if (args.with_critic && args.format == "runtime") {
     throw std::runtime_error("--with-critic: the runtime format holds the actor only");
   }
-  const std::filesystem::path path = args.checkpoint.empty()
-                                         ? std::filesystem::path(args.run) / "latest.pt"
-                                         : std::filesystem::path(args.checkpoint);
+  const std::filesystem::path path = args.source.path();
   const ExportedPolicy policy = extract_policy(load_policy(path), args.with_critic);
   if (args.format == "torchscript") {
     write_torchscript(policy, args.out);
@@ -49,8 +43,7 @@ void add_export_command(CLI::App& app) {
       "Export the deployable policy (observation normaliser + actor mean, beta as an input): "
       "TorchScript, ONNX, or the dependency-free runtime format (src/dppo/runtime).");
   auto args = std::make_shared<ExportArgs>();
-  command->add_option("--checkpoint", args->checkpoint, "checkpoint file (.pt)");
-  command->add_option("--run", args->run, "run directory (uses DIR/latest.pt)");
+  args->source.add_to(*command);
   command->add_option("--format", args->format, "torchscript | onnx | runtime")
       ->required()
       ->check(CLI::IsMember({"torchscript", "onnx", "runtime"}));
