@@ -27,7 +27,7 @@ TrainConfig ConfigOptions::resolve(const std::string& base_file) const {
   if (!config_file.empty()) apply_config_file(config, config_file);
   for (const auto& o : overrides) apply_override(config, o);
   if (!task.empty()) config.task = task;
-  if (!is_task(config.task)) make_task(config, {}, 1);  // throws, naming the known tasks
+  check_task(config.task);
   if (threads > 0) config.env.num_threads = config.runner.torch_threads = threads;
   validate(config);
   return config;

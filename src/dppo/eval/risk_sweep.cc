@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "dppo/runner/env_tensors.h"
 #include "dppo/runner/metrics_log.h"
 #include "dppo/tasks/registry.h"
 
@@ -12,9 +13,13 @@ namespace dppo {
 
 namespace {
 
+struct Episodes {
+  EnvSpec spec;
+  std::vector<EpisodeRecord> records;
+};
+
 // One episode per env of the deterministic policy at a fixed beta.
-std::vector<EpisodeRecord> run_episodes(LoadedPolicy& loaded, double beta, int episodes,
-                                        uint64_t seed) {
+Episodes run_episodes(LoadedPolicy& loaded, double beta, int episodes, uint64_t seed) {
   torch::NoGradGuard no_grad;
   auto env = make_task(loaded.config, {true, beta}, episodes);
   const EnvSpec& spec = env->spec();
@@ -23,8 +28,7 @@ std::vector<EpisodeRecord> run_episodes(LoadedPolicy& loaded, double beta, int e
   std::vector<bool> finished(episodes, false);
   int remaining = episodes;
   while (remaining > 0) {
-    const auto raw =
-        torch::from_blob(const_cast<float*>(env->obs().data()), {episodes, spec.num_obs});
+    const auto raw = view_rows(env->obs(), episodes, spec.num_obs);
     const auto actions = loaded.policy->action_mean(loaded.policy->normalize(raw)).contiguous();
     env->step({actions.data_ptr<float>(), static_cast<size_t>(actions.numel())});
     for (auto& e : env->take_finished_episodes()) {
@@ -34,7 +38,7 @@ std::vector<EpisodeRecord> run_episodes(LoadedPolicy& loaded, double beta, int e
       --remaining;
     }
   }
-  return first;
+  return {spec, std::move(first)};
 }
 
 double metric_or(const EnvSpec& spec, const EpisodeSummary& s, const std::string& name,
@@ -66,12 +70,11 @@ std::vector<double> default_sweep_betas(RiskMetric metric) {
 
 std::vector<RiskSweepRow> risk_sweep(LoadedPolicy& loaded, const std::vector<double>& betas,
                                      int episodes, uint64_t seed) {
-  const EnvSpec spec = make_task(loaded.config, {true, betas.at(0)}, 1)->spec();
   std::vector<RiskSweepRow> rows;
   for (double beta : betas) {
     // the same seed for every beta: differences come from the policy, not from the gusts drawn
-    const auto episodes_run = run_episodes(loaded, beta, episodes, seed);
-    const EpisodeSummary s = summarize(episodes_run, spec.episode_metrics.size());
+    const auto [spec, records] = run_episodes(loaded, beta, episodes, seed);
+    const EpisodeSummary s = summarize(records, spec.episode_metrics.size());
     RiskSweepRow row{algorithm_name(loaded.config),
                      loaded.config.risk.metric,
                      beta,

@@ -10,6 +10,7 @@
 #include "dppo/algo/ppo.h"
 #include "dppo/config/config_file.h"
 #include "dppo/runner/checkpoint.h"
+#include "dppo/runner/env_tensors.h"
 #include "dppo/runner/metrics_log.h"
 #include "dppo/tasks/registry.h"
 
@@ -18,16 +19,6 @@ namespace dppo {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-torch::Tensor rows(std::span<const float> data, int64_t n, int64_t width) {
-  return torch::from_blob(const_cast<float*>(data.data()), {n, width}).clone();
-}
-
-torch::Tensor flags(std::span<const uint8_t> data) {
-  return torch::from_blob(const_cast<uint8_t*>(data.data()), {static_cast<int64_t>(data.size())},
-                          torch::kUInt8)
-      .to(torch::kFloat);
-}
 
 class Loop {
  public:
@@ -70,7 +61,7 @@ bool Loop::collect(Rollout& r, std::vector<EpisodeRecord>& episodes) {
   r.action_std = policy_->actor->std().detach().clone();
   for (int64_t t = 0; t < r.steps(); ++t) {
     if (stopping()) return false;
-    const auto raw = rows(env_->obs(), n, spec.num_obs);
+    const auto raw = view_rows(env_->obs(), n, spec.num_obs);  // read before the step only
     policy_->update_normalizer(raw);
     const auto obs = policy_->normalize(raw);
     const auto mean = policy_->action_mean(obs);
@@ -84,13 +75,14 @@ bool Loop::collect(Rollout& r, std::vector<EpisodeRecord>& episodes) {
 
     const auto contiguous = actions.contiguous();
     env_->step({contiguous.data_ptr<float>(), static_cast<size_t>(contiguous.numel())});
-    r.rewards[t] = torch::from_blob(const_cast<float*>(env_->rewards().data()), {n}).clone();
+    r.rewards[t] = view_column(env_->rewards());
     r.terminated[t] = flags(env_->terminated());
     r.timed_out[t] = flags(env_->timed_out());
     record_timeouts(r, t);
     for (auto& e : env_->take_finished_episodes()) episodes.push_back(std::move(e));
   }
-  r.last_values = policy_->critic_values(policy_->normalize(rows(env_->obs(), n, spec.num_obs)));
+  r.last_values =
+      policy_->critic_values(policy_->normalize(view_rows(env_->obs(), n, spec.num_obs)));
   return true;
 }
 
@@ -98,7 +90,7 @@ bool Loop::collect(Rollout& r, std::vector<EpisodeRecord>& episodes) {
 void Loop::record_timeouts(Rollout& r, int64_t t) {
   const auto index = r.timed_out[t].nonzero().squeeze(1);
   if (index.numel() == 0) return;
-  const auto final_obs = rows(env_->final_obs(), env_->num_envs(), env_->spec().num_obs);
+  const auto final_obs = view_rows(env_->final_obs(), env_->num_envs(), env_->spec().num_obs);
   const auto values = policy_->critic_values(policy_->normalize(final_obs.index_select(0, index)));
   r.at_timeout[t].index_copy_(0, index, values);
 }

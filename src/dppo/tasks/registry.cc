@@ -28,21 +28,22 @@ std::vector<std::string> task_names() {
   return names;
 }
 
-bool is_task(const std::string& name) {
+namespace {
+const TaskEntry& find_task(const std::string& name) {
   for (const auto& t : tasks()) {
-    if (t.name == name) return true;
-  }
-  return false;
-}
-
-std::unique_ptr<VecEnv> make_task(const TrainConfig& config, const TaskOptions& options,
-                                  int num_envs) {
-  for (const auto& t : tasks()) {
-    if (t.name == config.task) return t.make(config, options, num_envs);
+    if (t.name == name) return t;
   }
   std::string known;
   for (const auto& n : task_names()) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown task '" + config.task + "' (known tasks: " + known + ")");
+  throw std::invalid_argument("unknown task '" + name + "' (known tasks: " + known + ")");
+}
+}  // namespace
+
+void check_task(const std::string& name) { find_task(name); }
+
+std::unique_ptr<VecEnv> make_task(const TrainConfig& config, const TaskOptions& options,
+                                  int num_envs) {
+  return find_task(config.task).make(config, options, num_envs);
 }
 
 }  // namespace dppo

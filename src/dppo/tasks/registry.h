@@ -18,8 +18,8 @@ struct TaskOptions {
 };
 
 std::vector<std::string> task_names();
-bool is_task(const std::string& name);
-// Throws std::invalid_argument naming the known tasks for an unknown name.
+// Both throw std::invalid_argument naming the known tasks for an unknown name.
+void check_task(const std::string& name);
 std::unique_ptr<VecEnv> make_task(const TrainConfig& config, const TaskOptions& options,
                                   int num_envs);
 
