@@ -16,7 +16,12 @@ find_package(Threads REQUIRED)
 find_package(ONNX REQUIRED)
 
 file(GLOB_RECURSE DPPO_SOURCES CONFIGURE_DEPENDS src/dppo/*.cc)
-add_library(dppo STATIC ${DPPO_SOURCES})
+# the robot model file is compiled into the library (no install paths to find at run time)
+set(DPPO_ROBOT_XML ${CMAKE_SOURCE_DIR}/src/dppo/tasks/locomotion/anymal_c.xml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DPPO_ROBOT_XML})
+file(READ ${DPPO_ROBOT_XML} DPPO_ROBOT_XML_TEXT)
+configure_file(cmake/robot_xml.cc.in ${CMAKE_BINARY_DIR}/generated/robot_xml.cc @ONLY)
+add_library(dppo STATIC ${DPPO_SOURCES} ${CMAKE_BINARY_DIR}/generated/robot_xml.cc)
 target_include_directories(dppo PUBLIC src)
 target_link_libraries(dppo PUBLIC ${TORCH_LIBRARIES} mujoco::mujoco tomlplusplus::tomlplusplus
                                   Threads::Threads onnx onnx_proto)

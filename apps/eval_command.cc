@@ -32,7 +32,7 @@ int run_eval(const EvalArgs& args) {
     torch::set_num_threads(args.threads);
   }
   const RiskMetric metric = risk_metric(loaded.config);
-  const auto betas = args.betas.empty() ? default_sweep_betas(metric) : args.betas;
+  const auto betas = args.betas.empty() ? default_sweep_betas(loaded.config) : args.betas;
   std::cout << path.string() << ": " << algorithm_name(loaded.config) << " on "
             << loaded.config.task << ", iteration " << loaded.state.iteration << "; "
             << sign_convention(metric) << "\n";

@@ -1,6 +1,7 @@
 #include <torch/torch.h>
 
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "commands.h"
@@ -44,9 +45,11 @@ int run_train(const TrainArgs& args, const std::atomic<bool>& stop_requested) {
             << (dir / "latest.pt").string() << "\n";
   if (args.eval_episodes > 0) {
     auto loaded = load_policy(dir / "latest.pt");
-    const auto rows = risk_sweep(loaded, default_sweep_betas(risk_metric(config)),
-                                 args.eval_episodes, config.seed + 1000);
+    const auto rows =
+        risk_sweep(loaded, default_sweep_betas(config), args.eval_episodes, config.seed + 1000);
     std::cout << format_table(rows);
+    std::ofstream(dir / "risk_table.json") << to_json(rows);
+    std::cout << "table: " << (dir / "risk_table.json").string() << "\n";
   }
   return 0;
 }
@@ -64,7 +67,7 @@ void add_train_command(CLI::App& app, const std::atomic<bool>& stop_requested) {
   command->add_flag("--resume", args->resume, "continue the run in --out from its latest.pt");
   command->add_option("--eval-episodes", args->eval_episodes,
                       "after training, print the risk-sweep table over this many episodes "
-                      "per beta (0 = skip)");
+                      "per beta and write it to DIR/risk_table.json (0 = skip)");
   command->callback([args, &stop_requested] {
     const int rc = report_errors([&] { return run_train(*args, stop_requested); });
     if (rc) throw CLI::RuntimeError(rc);

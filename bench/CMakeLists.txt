@@ -5,3 +5,8 @@ target_precompile_headers(dppo_bench REUSE_FROM dppo)
 # the runtime on its own: no LibTorch, as on a robot
 add_executable(runtime_bench runtime_bench.cc)
 target_include_directories(runtime_bench PRIVATE ${CMAKE_SOURCE_DIR}/src)
+
+# the locomotion env against raw MuJoCo on the same model and terrain
+add_executable(locomotion_bench locomotion_bench.cc)
+target_link_libraries(locomotion_bench PRIVATE dppo)
+target_precompile_headers(locomotion_bench REUSE_FROM dppo)

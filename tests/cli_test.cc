@@ -92,6 +92,29 @@ TEST(Cli, TrainsResumesAndEvaluates) {
   EXPECT_NE(r.output.find("actor only"), std::string::npos) << r.output;
 }
 
+TEST(Cli, TrainsAndEvaluatesTheQuadruped) {
+  const auto dir = fresh_dir("quadruped");
+  auto r =
+      run("train --task locomotion_flat --threads 2 --set env.num_envs=16 "
+          "--set runner.steps_per_env=8 --set runner.iterations=2 --set "
+          "critic.num_quantiles=8 --out " +
+          dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(read(dir / "metrics.jsonl").find("\"episode/reward/tracking_lin_vel\""),
+            std::string::npos);
+  // a 1 s evaluation episode per robot, at two betas
+  const auto json = dir / "table.json";
+  r = run("eval --run " + dir.string() + " --episodes 8 --betas=-1.5,1.5 " +
+          "--set locomotion.episode_length=1 --out " + json.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("lin_vel_error"), std::string::npos) << r.output;
+  const std::string table = read(json);
+  for (const char* key :
+       {"\"episodes\": 8", "\"lin_vel_error\"", "\"bridge_rate\": null", "\"mean_length\": 50"}) {
+    EXPECT_NE(table.find(key), std::string::npos) << key << " in " << table;
+  }
+}
+
 TEST(Cli, SameSeedOneThreadGivesTheSameRun) {
   const auto a = fresh_dir("det_a"), b = fresh_dir("det_b");
   const std::string args = "train " + kTiny + "--set runner.iterations=3 --out ";

@@ -40,32 +40,11 @@ std::pair<torch::Tensor, torch::Tensor> centred(const torch::Tensor& pred,
   return {pred.to(dtype) - shift, y - shift};
 }
 
-// E|X - X'| of each row of ascending values: (2 / n^2) sum_i (2 i - n - 1) x_(i), i = 1..n.
-torch::Tensor mean_abs_self_difference(const torch::Tensor& sorted) {
-  const int64_t n = sorted.size(1);
-  const auto coef = torch::arange(1, n + 1, sorted.options()).mul(2).sub(n + 1);
-  return (sorted * coef).sum(1) * (2.0 / (n * n));
-}
-
 torch::Tensor quantile_fractions(int64_t n, const torch::TensorOptions& options) {
   return (torch::arange(n, options) * 2 + 1) / (2.0 * n);
 }
 
 }  // namespace
-
-torch::Tensor energy_distance(const torch::Tensor& pred, const torch::Tensor& target) {
-  const auto [unsorted, y] = centred(pred, target, pred.scalar_type());
-  const auto t = sort_targets(y);
-  // one sort of each set serves both terms (sums over a set do not depend on its order)
-  const auto x = std::get<0>(unsorted.sort(1));
-  // sum_j |x_i - y_j| = x_i (2 k - M) - 2 S(k) + S(M), k = #{y_j < x_i}
-  const auto k = t.rank(x);
-  const auto below = t.sum1.gather(1, k);
-  const auto total = t.sum1.slice(1, t.count);
-  const auto cross = (x * (2 * k - t.count) - 2 * below + total).sum(1) / (x.size(1) * t.count);
-  const auto loss = 2 * cross - mean_abs_self_difference(x) - mean_abs_self_difference(t.y);
-  return loss.mean().to(pred.scalar_type());
-}
 
 torch::Tensor quantile_huber_loss(const torch::Tensor& pred, const torch::Tensor& target,
                                   double kappa) {

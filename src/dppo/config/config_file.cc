@@ -10,28 +10,16 @@
 #include <variant>
 #include <vector>
 
+#include "dppo/config/config_fields.h"
+
 namespace dppo {
 
 namespace {
 
-using FieldRef = std::variant<int*, double*, bool*, std::string*, uint64_t*, std::vector<int>*,
-                              std::vector<double>*>;
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-struct Field {
-  std::string key;
-  FieldRef ref;
-  std::string doc;
-  double min = -kInf;  // numbers and list elements
-  double max = kInf;
-  std::vector<std::string> choices = {};  // strings
-};
-
 // The one list of configurable keys.
 std::vector<Field> fields(TrainConfig& c) {
   auto& rb = c.risky_bridge;
-  return {
+  std::vector<Field> all = {
       {"task", &c.task, "task to train (see `dppo train --help` for the list)"},
       {"seed", &c.seed, "seed of every random generator of the run", 0, 1e18},
       {"env.num_envs", &c.env.num_envs, "parallel environment instances", 1, 1 << 20},
@@ -120,6 +108,8 @@ std::vector<Field> fields(TrainConfig& c) {
       {"risky_bridge.fall_penalty", &rb.fall_penalty, "penalty for falling", -1e6, 1e6},
       {"risky_bridge.max_steps", &rb.max_steps, "steps before timeout", 1, 1e6},
   };
+  for (auto& f : locomotion_fields(c.locomotion)) all.push_back(std::move(f));
+  return all;
 }
 
 std::string error_prefix(const std::string& source, const std::string& key) {
@@ -265,6 +255,32 @@ void format_value(std::ostream& out, const FieldRef& ref) {
       ref);
 }
 
+void check_range_pair(const std::vector<double>& range, const std::string& key) {
+  if (range.size() != 2 || range[0] > range[1]) {
+    throw ConfigError("config: key '" + key + "': expected [min, max] with min <= max");
+  }
+}
+
+void validate_locomotion(const LocomotionConfig& c) {
+  check_range_pair(c.commands.lin_vel_x, "locomotion.commands.lin_vel_x");
+  check_range_pair(c.commands.lin_vel_y, "locomotion.commands.lin_vel_y");
+  check_range_pair(c.commands.heading, "locomotion.commands.heading");
+  check_range_pair(c.domain_rand.friction, "locomotion.domain_rand.friction");
+  check_range_pair(c.domain_rand.added_mass, "locomotion.domain_rand.added_mass");
+  double total = 0;
+  for (double p : c.terrain.proportions) total += p;
+  if (c.terrain.proportions.size() != 8 || total <= 0) {
+    throw ConfigError(
+        "config: key 'locomotion.terrain.proportions': expected 8 non-negative shares with a "
+        "positive sum");
+  }
+  if (c.control.actuator == "network" && c.control.actuator_network.empty()) {
+    throw ConfigError(
+        "config: key 'locomotion.control.actuator_network': required when "
+        "locomotion.control.actuator = network");
+  }
+}
+
 }  // namespace
 
 void apply_config_text(TrainConfig& config, std::string_view text, const std::string& source) {
@@ -316,6 +332,7 @@ void validate(const TrainConfig& config) {
   if (config.risky_bridge.pit_x_max <= config.risky_bridge.pit_x_min) {
     throw ConfigError("config: key 'risky_bridge.pit_x_max': must exceed risky_bridge.pit_x_min");
   }
+  validate_locomotion(config.locomotion);
 }
 
 std::string to_toml(const TrainConfig& config) {

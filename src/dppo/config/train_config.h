@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "dppo/config/locomotion_config.h"
 #include "dppo/risk/distortion.h"
 
 namespace dppo {
@@ -94,6 +95,7 @@ struct TrainConfig {
   PpoConfig ppo;
   RunnerConfig runner;
   RiskyBridgeConfig risky_bridge;
+  LocomotionConfig locomotion;
 };
 
 // Derived values, computed rather than stored.

@@ -88,6 +88,8 @@ class EnvPool final : public VecEnv {
   std::span<const uint8_t> terminated() const override { return terminated_; }
   std::span<const uint8_t> timed_out() const override { return timed_out_; }
   std::vector<EpisodeRecord> take_finished_episodes() override;
+  // The instance behind env i (viewers, profiling).
+  const Env& env(int i) const { return *envs_[i]; }
 
  private:
   void step_env(int i, const float* action);

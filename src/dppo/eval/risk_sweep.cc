@@ -52,11 +52,16 @@ double metric_or(const EnvSpec& spec, const EpisodeSummary& s, const std::string
 }  // namespace
 
 std::string algorithm_name(const TrainConfig& config) {
+  const std::string& shaping = config.locomotion.rewards.shaping;
+  if (shaping != "none") return shaping;  // the paper's reward-shaping baselines
   return is_distributional(config) ? "dppo-" + config.risk.metric : "ppo";
 }
 
-std::vector<double> default_sweep_betas(RiskMetric metric) {
-  switch (metric) {
+std::vector<double> default_sweep_betas(const TrainConfig& config) {
+  const std::string& shaping = config.locomotion.rewards.shaping;
+  if (shaping == "ppo1") return {0.0, 0.5, 1.0, 1.5, 2.0};
+  if (shaping == "ppo2") return {-0.25, -0.125, 0.0, 0.125, 0.25};
+  switch (risk_metric(config)) {
     case RiskMetric::kCvar:
     case RiskMetric::kVar:
       return {0.1, 0.5, 1.0};
@@ -92,16 +97,37 @@ std::vector<RiskSweepRow> risk_sweep(LoadedPolicy& loaded, const std::vector<dou
   return rows;
 }
 
+namespace {
+// A task metric of a row, or -1 where the task has none.
+double task_metric(const RiskSweepRow& r, const std::string& name) {
+  for (const auto& [key, value] : r.task_metrics) {
+    if (key == name) return value;
+  }
+  return -1.0;
+}
+}  // namespace
+
 std::string format_table(const std::vector<RiskSweepRow>& rows) {
+  // the task's headline column: bridge rate (risky_bridge) or velocity error (locomotion)
+  const bool bridge = !rows.empty() && rows[0].bridge_rate >= 0;
+  const bool velocity = !rows.empty() && task_metric(rows[0], "lin_vel_error") >= 0;
   std::ostringstream out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-12s %-8s %6s %8s %11s %9s %11s %8s\n", "algorithm", "metric",
-                "beta", "episodes", "mean_return", "fall_rate", "bridge_rate", "length");
-  out << line;
+  std::snprintf(line, sizeof line, "%-12s %-8s %6s %8s %11s %9s", "algorithm", "metric", "beta",
+                "episodes", "mean_return", "fall_rate");
+  out << line << (bridge ? " bridge_rate" : "") << (velocity ? " lin_vel_error" : "")
+      << "   length\n";
   for (const auto& r : rows) {
-    std::snprintf(line, sizeof line, "%-12s %-8s %6.2f %8lld %11.3f %9.3f %11.3f %8.1f\n",
-                  r.algorithm.c_str(), r.metric.c_str(), r.beta, static_cast<long long>(r.episodes),
-                  r.mean_return, r.fall_rate, r.bridge_rate, r.mean_length);
+    std::snprintf(line, sizeof line, "%-12s %-8s %6.2f %8lld %11.3f %9.3f", r.algorithm.c_str(),
+                  r.metric.c_str(), r.beta, static_cast<long long>(r.episodes), r.mean_return,
+                  r.fall_rate);
+    out << line;
+    if (bridge) std::snprintf(line, sizeof line, " %11.3f", r.bridge_rate), out << line;
+    if (velocity) {
+      std::snprintf(line, sizeof line, " %13.3f", task_metric(r, "lin_vel_error"));
+      out << line;
+    }
+    std::snprintf(line, sizeof line, " %8.1f\n", r.mean_length);
     out << line;
   }
   return out.str();

@@ -22,10 +22,12 @@ struct RiskSweepRow {
   std::vector<std::pair<std::string, double>> task_metrics;
 };
 
-// Name of the method of a config: "ppo" for the expected critic, else "dppo-<metric>".
+// Name of the method of a config: ppo1 / ppo2 for the reward-shaping baselines, "ppo" for the
+// expected critic, else "dppo-<metric>".
 std::string algorithm_name(const TrainConfig& config);
-// The betas the paper reports for a metric: wang {-1.5, -0.5, 0, 0.5, 1.5}, cvar {0.1, 0.5, 1}.
-std::vector<double> default_sweep_betas(RiskMetric metric);
+// The betas the paper reports for a method: wang {-1.5, -0.5, 0, 0.5, 1.5}, cvar {0.1, 0.5, 1},
+// ppo1 {0, 0.5, 1, 1.5, 2}, ppo2 {-0.25, -0.125, 0, 0.125, 0.25}.
+std::vector<double> default_sweep_betas(const TrainConfig& config);
 
 std::vector<RiskSweepRow> risk_sweep(LoadedPolicy& loaded, const std::vector<double>& betas,
                                      int episodes, uint64_t seed);

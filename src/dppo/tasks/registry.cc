@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "dppo/tasks/locomotion/locomotion_env.h"
 #include "dppo/tasks/risky_bridge/risky_bridge.h"
 
 namespace dppo {
@@ -16,6 +17,8 @@ struct TaskEntry {
 const std::vector<TaskEntry>& tasks() {
   static const std::vector<TaskEntry> list = {
       {"risky_bridge", &make_risky_bridge},
+      {"locomotion_flat", &make_locomotion_flat},
+      {"locomotion_rough", &make_locomotion_rough},
   };
   return list;
 }

@@ -1,0 +1,114 @@
+// Configuration of the quadruped locomotion task, grouped like legged_gym (terrain, commands,
+// rewards, noise, domain randomisation, control). Defaults are legged_gym's ANYmal C rough setup
+// (docs FACTS.md section 3) unless a comment says otherwise.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace dppo {
+
+struct TerrainConfig {
+  int rows = 10;                  // difficulty levels, level l has difficulty l / rows
+  int cols = 20;                  // columns, each of one type
+  double tile_length = 8.0;       // m, along x
+  double tile_width = 8.0;        // m, along y
+  double border = 5.0;            // m of flat ground around the tiles
+  double horizontal_scale = 0.1;  // m between height samples
+  double vertical_scale = 0.005;  // m, heights are rounded to this
+  double platform_size = 3.0;     // m, flat square at each tile centre
+  // proportions of smooth slope, rough slope, stairs up, stairs down, discrete obstacles,
+  // stepping stones, gaps, flat (legged_gym's default mix)
+  std::vector<double> proportions = {0.1, 0.1, 0.35, 0.25, 0.2, 0.0, 0.0, 0.0};
+  std::string type;           // if set, every column has this type (e.g. stairs_up, step)
+  double step_height = 0.27;  // m, height of the single step of type "step"
+  bool curriculum = true;     // move robots between levels by distance walked
+  int max_init_level = 5;     // robots start on levels [0, max_init_level]
+};
+
+struct ControlConfig {
+  double kp = 80.0;              // N m / rad
+  double kd = 2.0;               // N m s / rad
+  double torque_limit = 80.0;    // N m
+  double action_scale = 0.5;     // rad per unit action, around the default pose
+  double sim_dt = 0.005;         // s
+  int decimation = 4;            // sim steps per policy step (50 Hz)
+  std::string actuator = "pd";   // pd | network (a TorchScript actuator model)
+  std::string actuator_network;  // file of the network actuator
+};
+
+struct CommandsConfig {
+  double resampling_time = 10.0;                                        // s
+  std::vector<double> lin_vel_x = {-1.0, 1.0};                          // m/s
+  std::vector<double> lin_vel_y = {-1.0, 1.0};                          // m/s
+  std::vector<double> heading = {-3.14159265358979, 3.14159265358979};  // rad
+  double heading_gain = 0.5;  // yaw rate = clip(gain * heading error, -max_yaw_rate, max_yaw_rate)
+  double max_yaw_rate = 1.0;  // rad/s
+  double min_speed = 0.2;     // m/s, smaller xy commands are set to zero
+  double eval_lin_vel_x = 1.0;  // m/s, the fixed forward command of evaluation
+};
+
+// Scales per second of the reward terms (multiplied by the policy dt); 0 removes a term.
+struct RewardScales {
+  double tracking_lin_vel = 1.0;
+  double tracking_ang_vel = 0.5;
+  double lin_vel_z = -2.0;
+  double ang_vel_xy = -0.05;
+  double orientation = 0.0;
+  double torques = -1e-5;
+  double dof_acc = -2.5e-7;
+  double action_rate = -0.01;
+  double feet_air_time = 1.0;
+  double collision = -1.0;  // impact-force dependent (the paper), see RewardsConfig
+  double alive = 1.0;       // the paper's alive reward (its scale is ours)
+};
+
+struct RewardsConfig {
+  RewardScales scales;
+  double tracking_sigma = 0.25;       // tracking reward exp(-error^2 / sigma)
+  double feet_air_time_target = 0.5;  // s
+  // a thigh or shank contact costs 1 + |F| / collision_force (capped at collision_max), not 1
+  double collision_force = 200.0;  // N
+  double collision_max = 5.0;
+  bool only_positive = true;  // clip the summed reward at 0 (legged_gym)
+  // curriculum on joint motion and torque penalties (torques, dof_acc, action_rate): their scale
+  // grows linearly from penalty_start x to 1 x over penalty_steps policy steps of each env
+  double penalty_start = 0.25;
+  int penalty_steps = 24000;  // 1000 iterations of 24 steps
+  // reward-shaping baselines of the paper: none | ppo1 (tracking_lin_vel x beta, beta in [0, 2])
+  // | ppo2 (terms as Diracs, Wang-distorted mean, beta in [-0.25, 0.25])
+  std::string shaping = "none";
+};
+
+struct NoiseConfig {
+  bool enabled = true;  // uniform noise times the observation scale (never in evaluation)
+  double level = 1.0;
+  double lin_vel = 0.1;
+  double ang_vel = 0.2;
+  double gravity = 0.05;
+  double dof_pos = 0.01;
+  double dof_vel = 1.5;
+  double height = 0.1;
+};
+
+struct DomainRandConfig {
+  std::vector<double> friction = {0.5, 1.25};    // terrain friction range
+  std::vector<double> added_mass = {-5.0, 5.0};  // kg on the base
+  int model_buckets = 16;  // envs share this many model copies with randomised friction and mass
+  bool push = true;
+  double push_interval = 15.0;  // s
+  double push_velocity = 1.0;   // m/s, uniform xy velocity kick
+};
+
+struct LocomotionConfig {
+  TerrainConfig terrain;
+  ControlConfig control;
+  CommandsConfig commands;
+  RewardsConfig rewards;
+  NoiseConfig noise;
+  DomainRandConfig domain_rand;
+  double episode_length = 20.0;  // s, then a timeout
+  int eval_robots_per_tile = 72;
+};
+
+}  // namespace dppo

@@ -1,0 +1,77 @@
+#include "dppo/tasks/locomotion/actuator.h"
+
+#include <torch/script.h>
+
+#include <stdexcept>
+
+namespace dppo {
+
+void PdActuator::torques(const double* position_error, const double* velocity, double* out) {
+  for (int j = 0; j < kNumJoints; ++j) out[j] = kp_ * position_error[j] - kd_ * velocity[j];
+}
+
+namespace {
+
+// A TorchScript module mapping [12, 2 * kActuatorHistory] to 12 torques.
+class NetworkActuator final : public Actuator {
+ public:
+  explicit NetworkActuator(const std::string& path) : module_(load(path)) {
+    reset();
+    double e[kNumJoints] = {}, v[kNumJoints] = {}, out[kNumJoints];
+    torques(e, v, out);  // fails here, at load, when the shapes are wrong
+    reset();
+  }
+
+  void reset() override { history_ = torch::zeros({kNumJoints, 2 * kActuatorHistory}); }
+
+  void torques(const double* position_error, const double* velocity, double* out) override {
+    auto h = history_.accessor<float, 2>();
+    for (int j = 0; j < kNumJoints; ++j) {
+      for (int k = kActuatorHistory - 1; k > 0; --k) {
+        h[j][k] = h[j][k - 1];
+        h[j][kActuatorHistory + k] = h[j][kActuatorHistory + k - 1];
+      }
+      h[j][0] = static_cast<float>(position_error[j]);
+      h[j][kActuatorHistory] = static_cast<float>(velocity[j]);
+    }
+    torch::NoGradGuard no_grad;
+    const at::Tensor tau = module_.forward({history_}).toTensor().reshape({-1}).to(torch::kFloat);
+    if (tau.numel() != kNumJoints) {
+      throw std::runtime_error("control.actuator_network: the network must return 12 torques");
+    }
+    const float* t = tau.data_ptr<float>();
+    for (int j = 0; j < kNumJoints; ++j) out[j] = t[j];
+  }
+
+ private:
+  static torch::jit::Module load(const std::string& path) {
+    try {
+      torch::jit::Module module = torch::jit::load(path);
+      module.eval();
+      return module;
+    } catch (const std::exception& e) {
+      throw std::runtime_error("control.actuator_network: cannot load '" + path +
+                               "' as TorchScript: " + e.what());
+    }
+  }
+
+  torch::jit::Module module_;
+  at::Tensor history_;
+};
+
+}  // namespace
+
+std::unique_ptr<Actuator> make_actuator(const ControlConfig& control) {
+  if (control.actuator == "pd") return std::make_unique<PdActuator>(control.kp, control.kd);
+  if (control.actuator == "network") {
+    if (control.actuator_network.empty()) {
+      throw std::runtime_error(
+          "control.actuator_network: required when control.actuator = network");
+    }
+    return std::make_unique<NetworkActuator>(control.actuator_network);
+  }
+  throw std::runtime_error("control.actuator: expected pd or network, got '" + control.actuator +
+                           "'");
+}
+
+}  // namespace dppo

@@ -1,0 +1,384 @@
+#include "dppo/tasks/locomotion/locomotion_env.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+namespace dppo {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double uniform(Rng& rng, double low, double high) {
+  return std::uniform_real_distribution<double>(low, high)(rng);
+}
+double uniform(Rng& rng, const std::vector<double>& range) {
+  return uniform(rng, range[0], range[1]);
+}
+
+double wrap_angle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+double yaw_of(const mjtNum* q) {  // quaternion w, x, y, z
+  return std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
+}
+
+// Copies of the model whose terrain friction and base mass are drawn from the configured ranges
+// (legged_gym also buckets friction); envs pick one at reset.
+void add_randomized_models(LocomotionWorld& world, uint64_t seed) {
+  const auto& dr = world.config.domain_rand;
+  Rng rng(mix_seed(seed, 0x6d6f64656cULL));
+  for (int k = 0; k < dr.model_buckets; ++k) {
+    MjModelPtr copy(mj_copyModel(nullptr, world.models[0].get()));
+    copy->geom_friction[3 * world.index.terrain_geom] = uniform(rng, dr.friction);
+    copy->body_mass[world.index.base_body] += uniform(rng, dr.added_mass);
+    world.models.push_back(std::move(copy));
+  }
+}
+
+}  // namespace
+
+std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& config,
+                                                             const TaskOptions& options,
+                                                             bool rough) {
+  auto world = std::make_shared<LocomotionWorld>();
+  world->config = config.locomotion;
+  world->options = options;
+  world->beta_range = beta_range(config);
+  if (rough) world->terrain = generate_terrain(config.locomotion.terrain, config.seed);
+  world->models.push_back(
+      build_scene(world->field() ? &*world->terrain : nullptr, config.locomotion.control));
+  world->index = index_robot(world->models[0].get());
+  if (!options.evaluation) add_randomized_models(*world, config.seed);
+  const auto& control = config.locomotion.control;
+  world->policy_dt = control.sim_dt * control.decimation;
+  world->terms = reward_terms(config.locomotion.rewards, world->policy_dt);
+  world->max_steps = std::max(
+      1, static_cast<int>(std::lround(config.locomotion.episode_length / world->policy_dt)));
+  return world;
+}
+
+EnvSpec locomotion_spec(const LocomotionWorld& world) {
+  EnvSpec spec;
+  spec.num_obs = locomotion_num_obs(world.terrain.has_value());
+  spec.num_actions = kNumJoints;
+  spec.beta_column = spec.num_obs - 1;
+  spec.episode_metrics = {"terrain_level", "lin_vel_error", "ang_vel_error", "base_contact",
+                          "unstable"};
+  for (const auto& term : world.terms) spec.episode_metrics.push_back("reward/" + term.name);
+  return spec;
+}
+
+LocomotionEnv::LocomotionEnv(std::shared_ptr<const LocomotionWorld> world, int slot)
+    : world_(std::move(world)),
+      config_(world_->config),
+      slot_(slot),
+      model_(world_->models[0].get()),
+      data_(mj_makeData(model_)),
+      actuator_(make_actuator(config_.control)),
+      obs_(locomotion_num_obs(world_->terrain.has_value())),
+      term_sums_(world_->terms.size()),
+      term_values_(world_->terms.size()) {
+  if (world_->terrain) {
+    // training robots start on levels 0..max_init_level, columns spread evenly over the batch
+    const Terrain& t = *world_->terrain;
+    column_ = slot % t.cols;
+    level_ = std::min(config_.terrain.max_init_level, t.rows - 1);
+  }
+}
+
+void LocomotionEnv::reset(Rng& rng) {
+  if (started_) update_curriculum(rng);
+  started_ = true;
+  const auto& models = world_->models;
+  model_ = world_->options.evaluation || models.size() == 1
+               ? models[0].get()
+               : models[1 + std::uniform_int_distribution<size_t>(0, models.size() - 2)(rng)].get();
+  spawn(rng);
+  resample_command(rng);
+  actuator_->reset();
+  steps_ = 0;
+  actions_ = last_actions_ = torques_ = {};
+  air_time_ = {};
+  last_contact_ = {};
+  base_contact_ = unstable_ = false;
+  lin_vel_error_sum_ = ang_vel_error_sum_ = 0;
+  std::fill(term_sums_.begin(), term_sums_.end(), 0.0);
+  for (int j = 0; j < kNumJoints; ++j) last_dof_vel_[j] = data_->qvel[6 + j];
+  write_observation(observation_input(), world_->field(), config_.noise,
+                    world_->options.evaluation ? nullptr : &rng, obs_);
+}
+
+// Places the robot: evaluation robots stand at tile centres with a uniform yaw; training robots
+// get legged_gym's random offsets, joint scaling and base velocities.
+void LocomotionEnv::spawn(Rng& rng) {
+  const bool eval = world_->options.evaluation;
+  mj_resetData(model_, data_.get());
+  if (world_->terrain) {
+    const Terrain& t = *world_->terrain;
+    if (eval) {
+      const int tile = (slot_ / std::max(1, config_.eval_robots_per_tile)) % (t.rows * t.cols);
+      level_ = tile % t.rows, column_ = tile / t.rows;  // levels first, then columns
+    }
+    origin_ = t.origin(level_, column_);
+  }
+  const double offset = eval ? 0.0 : 1.0;
+  const double yaw = uniform(rng, -std::numbers::pi, std::numbers::pi);
+  mjtNum* q = data_->qpos;
+  q[0] = origin_[0] + uniform(rng, -offset, offset);
+  q[1] = origin_[1] + uniform(rng, -offset, offset);
+  q[2] = origin_[2] + 0.6;
+  q[3] = std::cos(0.5 * yaw), q[4] = 0, q[5] = 0, q[6] = std::sin(0.5 * yaw);
+  const auto& pose = default_joint_angles();
+  for (int j = 0; j < kNumJoints; ++j) q[7 + j] = pose[j] * (eval ? 1.0 : uniform(rng, 0.5, 1.5));
+  if (!eval) {
+    for (int k = 0; k < 6; ++k) data_->qvel[k] = uniform(rng, -0.5, 0.5);
+  }
+  mj_forward(model_, data_.get());
+}
+
+void LocomotionEnv::resample_command(Rng& rng) {
+  const auto& c = config_.commands;
+  const auto& range = world_->beta_range;
+  beta_ = world_->options.beta ? *world_->options.beta : uniform(rng, range.min, range.max);
+  if (world_->options.evaluation) {
+    command_ = {c.eval_lin_vel_x, 0.0, 0.0};
+    heading_command_ = false;
+    return;
+  }
+  command_[0] = uniform(rng, c.lin_vel_x);
+  command_[1] = uniform(rng, c.lin_vel_y);
+  if (std::hypot(command_[0], command_[1]) <= c.min_speed) command_[0] = command_[1] = 0.0;
+  heading_ = uniform(rng, c.heading);
+  heading_command_ = true;
+}
+
+void LocomotionEnv::set_command(double vx, double vy, double yaw_rate) {
+  command_ = {vx, vy, yaw_rate};
+  heading_command_ = false;
+}
+
+// legged_gym's terrain curriculum: up after walking half a tile, down after walking less than
+// half the commanded distance, a random level after solving the hardest one
+void LocomotionEnv::update_curriculum(Rng& rng) {
+  if (!world_->terrain || world_->options.evaluation || !config_.terrain.curriculum) return;
+  const int rows = world_->terrain->rows;
+  const double walked = std::hypot(data_->qpos[0] - origin_[0], data_->qpos[1] - origin_[1]);
+  const bool up = walked > 0.5 * world_->terrain->tile_length;
+  const bool down =
+      !up && walked < 0.5 * std::hypot(command_[0], command_[1]) * config_.episode_length;
+  level_ += static_cast<int>(up) - static_cast<int>(down);
+  if (level_ >= rows) level_ = std::uniform_int_distribution<int>(0, rows - 1)(rng);
+  level_ = std::max(level_, 0);
+}
+
+void LocomotionEnv::simulate(const float* action) {
+  const auto& control = config_.control;
+  const auto& pose = default_joint_angles();
+  last_actions_ = actions_;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const double a = std::isfinite(action[j]) ? action[j] : 0.0;
+    actions_[j] = std::clamp(a, -100.0, 100.0);
+  }
+  double error[kNumJoints], velocity[kNumJoints], tau[kNumJoints];
+  const int bad_before = data_->warning[mjWARN_BADQACC].number;
+  for (int k = 0; k < control.decimation; ++k) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      error[j] = pose[j] + control.action_scale * actions_[j] - data_->qpos[7 + j];
+      velocity[j] = data_->qvel[6 + j];
+    }
+    actuator_->torques(error, velocity, tau);
+    for (int j = 0; j < kNumJoints; ++j) {
+      torques_[j] = std::clamp(tau[j], -control.torque_limit, control.torque_limit);
+      data_->ctrl[j] = torques_[j];
+    }
+    mj_step(model_, data_.get());
+  }
+  // MuJoCo resets the data on a bad acceleration; either way the episode is unusable
+  unstable_ = data_->warning[mjWARN_BADQACC].number != bad_before;
+  for (int k = 0; k < model_->nv && !unstable_; ++k) {
+    unstable_ = !std::isfinite(data_->qvel[k]) || std::abs(data_->qvel[k]) > 1e3;
+  }
+}
+
+// Contacts with the terrain at the last sim step: base contact ends the episode, thigh and shank
+// contacts cost by impact force, feet update their air time.
+void LocomotionEnv::read_contacts(RewardState& state) {
+  const RobotIndex& index = world_->index;
+  const auto& rewards = config_.rewards;
+  std::array<bool, kNumFeet> contact{};
+  state.collision_cost = 0;
+  for (int i = 0; i < data_->ncon; ++i) {
+    const mjContact& c = data_->contact[i];
+    const int robot_geom = index.kind[c.geom1] == GeomKind::kTerrain ? c.geom2 : c.geom1;
+    mjtNum force[6];
+    mj_contactForce(model_, data_.get(), i, force);
+    switch (index.kind[robot_geom]) {
+      case GeomKind::kBase:
+        base_contact_ = true;
+        break;
+      case GeomKind::kPenalized: {
+        const double f = std::sqrt(force[0] * force[0] + force[1] * force[1] + force[2] * force[2]);
+        if (f > 0.1) {
+          state.collision_cost +=
+              std::min(1.0 + f / rewards.collision_force, rewards.collision_max);
+        }
+        break;
+      }
+      case GeomKind::kFoot:
+        if (force[0] > 1.0) contact[index.foot_of[robot_geom]] = true;
+        break;
+      default:
+        break;
+    }
+  }
+  for (int f = 0; f < kNumFeet; ++f) {
+    const bool filtered = contact[f] || last_contact_[f];
+    last_contact_[f] = contact[f];
+    air_time_[f] += world_->policy_dt;
+    state.touchdown_air_time[f] = filtered && air_time_[f] > world_->policy_dt ? air_time_[f] : 0.0;
+    if (filtered) air_time_[f] = 0.0;
+  }
+}
+
+void LocomotionEnv::fill_base_state(RewardState& state) const {
+  const mjData* d = data_.get();
+  mjtNum rotation[9], world_gravity[3] = {0, 0, -1}, v[3];
+  mju_quat2Mat(rotation, d->qpos + 3);
+  mju_mulMatTVec(v, rotation, d->qvel, 3, 3);  // free joint: world linear velocity
+  for (int k = 0; k < 3; ++k) state.lin_vel[k] = v[k];
+  for (int k = 0; k < 3; ++k) state.ang_vel[k] = d->qvel[3 + k];  // already in the base frame
+  mju_mulMatTVec(v, rotation, world_gravity, 3, 3);
+  for (int k = 0; k < 3; ++k) state.gravity[k] = v[k];
+  state.command = command_;
+}
+
+ObservationInput LocomotionEnv::observation_input() const {
+  RewardState base;
+  fill_base_state(base);
+  ObservationInput in;
+  in.lin_vel = base.lin_vel, in.ang_vel = base.ang_vel, in.gravity = base.gravity;
+  in.command = command_;
+  const auto& pose = default_joint_angles();
+  for (int j = 0; j < kNumJoints; ++j) {
+    in.joint_offset[j] = data_->qpos[7 + j] - pose[j];
+    in.joint_vel[j] = data_->qvel[6 + j];
+  }
+  in.actions = actions_;
+  for (int k = 0; k < 3; ++k) in.base_position[k] = data_->qpos[k];
+  in.yaw = yaw_of(data_->qpos + 3);
+  in.beta = beta_;
+  return in;
+}
+
+Env::StepResult LocomotionEnv::step(const float* action, Rng& rng) {
+  const bool eval = world_->options.evaluation;
+  const auto start = std::chrono::steady_clock::now();
+  simulate(action);
+  profile_.physics_s += seconds_since(start);
+  ++steps_, ++lifetime_steps_, ++profile_.steps;
+
+  // the command: heading becomes a yaw rate; commands, beta and pushes on their schedules
+  if (heading_command_) {
+    const auto& c = config_.commands;
+    const double error = wrap_angle(heading_ - yaw_of(data_->qpos + 3));
+    command_[2] = std::clamp(c.heading_gain * error, -c.max_yaw_rate, c.max_yaw_rate);
+  }
+  RewardState state;
+  fill_base_state(state);
+  state.dt = world_->policy_dt;
+  for (int j = 0; j < kNumJoints; ++j) {
+    state.dof_vel[j] = data_->qvel[6 + j];
+    state.last_dof_vel[j] = last_dof_vel_[j];
+    state.actions[j] = actions_[j], state.last_actions[j] = last_actions_[j];
+    state.torques[j] = torques_[j];
+  }
+  last_dof_vel_ = state.dof_vel;
+  read_contacts(state);
+
+  // rewards, the penalty curriculum on joint motion and torques
+  const auto& rc = config_.rewards;
+  const double ramp =
+      std::min(1.0, static_cast<double>(lifetime_steps_) / std::max(1, rc.penalty_steps));
+  const double curriculum = rc.penalty_start + (1.0 - rc.penalty_start) * ramp;
+  const auto& terms = world_->terms;
+  for (size_t k = 0; k < terms.size(); ++k) {
+    term_values_[k] =
+        terms[k].scale * terms[k].function(state, rc) * (terms[k].curriculum ? curriculum : 1.0);
+    term_sums_[k] += term_values_[k];
+  }
+  StepResult result;
+  result.reward = static_cast<float>(combine_rewards(terms, term_values_, rc, beta_));
+  lin_vel_error_sum_ += std::hypot(command_[0] - state.lin_vel[0], command_[1] - state.lin_vel[1]);
+  ang_vel_error_sum_ += std::abs(command_[2] - state.ang_vel[2]);
+
+  const double interval = config_.commands.resampling_time / world_->policy_dt;
+  if (!eval && steps_ % std::max(1L, std::lround(interval)) == 0) resample_command(rng);
+  const auto& dr = config_.domain_rand;
+  const long push_every = std::max(1L, std::lround(dr.push_interval / world_->policy_dt));
+  if (!eval && dr.push && steps_ % push_every == 0) {
+    data_->qvel[0] = uniform(rng, -dr.push_velocity, dr.push_velocity);
+    data_->qvel[1] = uniform(rng, -dr.push_velocity, dr.push_velocity);
+  }
+
+  // terminations and timeouts (leaving the terrain is a timeout: nothing the robot did wrong)
+  result.terminated = base_contact_ || unstable_;
+  bool outside = false;
+  if (const HeightField* f = world_->field()) {
+    const double x = data_->qpos[0] - f->x0, y = data_->qpos[1] - f->y0;
+    const double margin = 1.0;
+    outside = x < margin || y < margin || x > (f->nx - 1) * f->resolution - margin ||
+              y > (f->ny - 1) * f->resolution - margin;
+  }
+  result.timed_out = steps_ >= world_->max_steps || outside;
+  if (!unstable_) {
+    const auto observe_start = std::chrono::steady_clock::now();
+    write_observation(observation_input(), world_->field(), config_.noise, eval ? nullptr : &rng,
+                      obs_);
+    profile_.observation_s += seconds_since(observe_start);
+  }
+  profile_.total_s += seconds_since(start);
+  return result;
+}
+
+void LocomotionEnv::observe(float* obs) const { std::copy(obs_.begin(), obs_.end(), obs); }
+
+void LocomotionEnv::episode_metrics(double* out) const {
+  const double steps = std::max(1, steps_);
+  out[0] = level_;
+  out[1] = lin_vel_error_sum_ / steps;
+  out[2] = ang_vel_error_sum_ / steps;
+  out[3] = base_contact_;
+  out[4] = unstable_;
+  // per-term sums per second of the full episode length (legged_gym's episode/rew_ logs)
+  for (size_t k = 0; k < term_sums_.size(); ++k)
+    out[5 + k] = term_sums_[k] / config_.episode_length;
+}
+
+namespace {
+
+std::unique_ptr<VecEnv> make_locomotion(const TrainConfig& config, const TaskOptions& options,
+                                        int num_envs, bool rough) {
+  auto world = make_locomotion_world(config, options, rough);
+  int slot = 0;
+  return std::make_unique<EnvPool>(
+      locomotion_spec(*world), [&] { return std::make_unique<LocomotionEnv>(world, slot++); },
+      num_envs, config.env.num_threads);
+}
+
+}  // namespace
+
+std::unique_ptr<VecEnv> make_locomotion_flat(const TrainConfig& config, const TaskOptions& options,
+                                             int num_envs) {
+  return make_locomotion(config, options, num_envs, false);
+}
+
+std::unique_ptr<VecEnv> make_locomotion_rough(const TrainConfig& config, const TaskOptions& options,
+                                              int num_envs) {
+  return make_locomotion(config, options, num_envs, true);
+}
+
+}  // namespace dppo

@@ -1,0 +1,108 @@
+// The quadruped locomotion task (legged_gym's ANYmal C rough-terrain setup on MuJoCo): PD joint
+// targets at 50 Hz, velocity commands and beta resampled every 10 s, terminations on base contact
+// (and unstable simulation), timeouts at 20 s, terrain curriculum, domain randomisation.
+// Two variants: locomotion_flat (plane, no height scan) and locomotion_rough (terrain + scan).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "dppo/config/train_config.h"
+#include "dppo/env/vec_env.h"
+#include "dppo/tasks/locomotion/actuator.h"
+#include "dppo/tasks/locomotion/observation.h"
+#include "dppo/tasks/locomotion/rewards.h"
+#include "dppo/tasks/registry.h"
+
+namespace dppo {
+
+// What every env of one batch shares, read-only while stepping.
+struct LocomotionWorld {
+  LocomotionConfig config;
+  TaskOptions options;
+  BetaRange beta_range;
+  std::optional<Terrain> terrain;  // rough variant only
+  std::vector<MjModelPtr> models;  // [0] nominal; [1..] randomised friction and base mass
+  RobotIndex index;
+  std::vector<RewardTerm> terms;
+  double policy_dt = 0.02;
+  int max_steps = 1000;
+
+  const HeightField* field() const { return terrain ? &terrain->field : nullptr; }
+};
+
+std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& config,
+                                                             const TaskOptions& options,
+                                                             bool rough);
+EnvSpec locomotion_spec(const LocomotionWorld& world);
+
+// Wall time spent in the parts of step(), accumulated over the env's life.
+struct StepProfile {
+  double physics_s = 0;      // actuator + mj_step x decimation
+  double observation_s = 0;  // observation incl. height scan
+  double total_s = 0;        // all of step() (the rest: contacts, rewards, commands)
+  int64_t steps = 0;
+};
+
+class LocomotionEnv final : public Env {
+ public:
+  // `slot` is the env's index in its batch: in evaluation it picks the tile to spawn on.
+  LocomotionEnv(std::shared_ptr<const LocomotionWorld> world, int slot);
+
+  void reset(Rng& rng) override;
+  StepResult step(const float* action, Rng& rng) override;
+  void observe(float* obs) const override;
+  void episode_metrics(double* out) const override;
+
+  // for viewers and tests
+  const mjModel* model() const { return model_; }
+  const mjData* data() const { return data_.get(); }
+  void set_command(double vx, double vy, double yaw_rate);
+  void set_beta(double beta) { beta_ = beta; }
+  double beta() const { return beta_; }
+  int terrain_level() const { return level_; }
+  const StepProfile& profile() const { return profile_; }
+
+ private:
+  void spawn(Rng& rng);
+  void resample_command(Rng& rng);
+  void simulate(const float* action);
+  void read_contacts(RewardState& state);
+  void update_curriculum(Rng& rng);
+  ObservationInput observation_input() const;
+  void fill_base_state(RewardState& state) const;
+
+  std::shared_ptr<const LocomotionWorld> world_;
+  const LocomotionConfig& config_;
+  int slot_;
+  const mjModel* model_ = nullptr;
+  MjDataPtr data_;
+  std::unique_ptr<Actuator> actuator_;
+  std::vector<float> obs_;
+
+  // command, risk and episode state
+  std::array<double, 3> command_{};  // vx, vy, yaw rate
+  double heading_ = 0;
+  bool heading_command_ = true;
+  double beta_ = 0;
+  int level_ = 0, column_ = 0;
+  std::array<double, 3> origin_{};
+  int steps_ = 0;
+  int64_t lifetime_steps_ = 0;  // drives the penalty curriculum
+  bool started_ = false;
+  std::array<double, kNumJoints> actions_{}, last_actions_{}, last_dof_vel_{}, torques_{};
+  std::array<double, kNumFeet> air_time_{};
+  std::array<bool, kNumFeet> last_contact_{};
+  bool base_contact_ = false, unstable_ = false;
+  double lin_vel_error_sum_ = 0, ang_vel_error_sum_ = 0;
+  std::vector<double> term_sums_, term_values_;
+  StepProfile profile_;
+};
+
+std::unique_ptr<VecEnv> make_locomotion_flat(const TrainConfig& config, const TaskOptions& options,
+                                             int num_envs);
+std::unique_ptr<VecEnv> make_locomotion_rough(const TrainConfig& config, const TaskOptions& options,
+                                              int num_envs);
+
+}  // namespace dppo

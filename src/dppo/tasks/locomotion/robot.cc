@@ -1,0 +1,93 @@
+#include "dppo/tasks/locomotion/robot.h"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+namespace dppo {
+
+extern const char* const kAnymalCXml;  // generated from anymal_c.xml by CMake
+
+const std::array<double, kNumJoints>& default_joint_angles() {
+  static const std::array<double, kNumJoints> angles = {0.0, 0.4,  -0.8, 0.0, 0.4,  -0.8,
+                                                        0.0, -0.4, 0.8,  0.0, -0.4, 0.8};
+  return angles;
+}
+
+const std::string& robot_xml() {
+  static const std::string xml = kAnymalCXml;
+  return xml;
+}
+
+namespace {
+
+void replace_once(std::string& text, const std::string& marker, const std::string& with) {
+  const auto at = text.find(marker);
+  if (at == std::string::npos) throw std::logic_error("robot model: marker missing: " + marker);
+  text.replace(at, marker.size(), with);
+}
+
+// The floor line of the model file becomes a height field spanning the terrain.
+std::string scene_xml(const Terrain* terrain, const ControlConfig& control) {
+  std::string xml = robot_xml();
+  std::ostringstream timestep;
+  timestep << "timestep=\"" << control.sim_dt << "\"";
+  replace_once(xml, "timestep=\"0.005\"", timestep.str());
+  if (!terrain) return xml;
+  const HeightField& f = terrain->field;
+  const double half_x = 0.5 * (f.nx - 1) * f.resolution, half_y = 0.5 * (f.ny - 1) * f.resolution;
+  const double elevation = std::max(1e-3f, f.max_height() - f.min_height());
+  std::ostringstream asset, geom;
+  asset << "<hfield name=\"terrain\" nrow=\"" << f.ny << "\" ncol=\"" << f.nx << "\" size=\""
+        << half_x << " " << half_y << " " << elevation << " 1\"/>\n    <!-- terrain assets -->";
+  geom << "<geom name=\"floor\" type=\"hfield\" hfield=\"terrain\" pos=\"" << f.x0 + half_x << " "
+       << f.y0 + half_y << " " << f.min_height()
+       << "\" contype=\"1\" conaffinity=\"0\" friction=\"1 0.005 0.0001\" material=\"grid\"/>";
+  replace_once(xml, "<!-- terrain assets -->", asset.str());
+  const auto floor = xml.find("<geom name=\"floor\"");
+  xml.replace(floor, xml.find("/>", floor) + 2 - floor, geom.str());
+  return xml;
+}
+
+}  // namespace
+
+MjModelPtr build_scene(const Terrain* terrain, const ControlConfig& control) {
+  MjModelPtr model = load_model_from_string(scene_xml(terrain, control), "anymal_c");
+  if (terrain) {
+    // MuJoCo's height field holds heights in [0, 1] times the elevation, above the geom's z
+    const HeightField& f = terrain->field;
+    const float low = f.min_height();
+    const float span = static_cast<float>(model->hfield_size[2]);
+    for (size_t k = 0; k < f.heights.size(); ++k) {
+      model->hfield_data[k] = (f.heights[k] - low) / span;
+    }
+  }
+  return model;
+}
+
+RobotIndex index_robot(const mjModel* m) {
+  RobotIndex index;
+  index.base_body = mj_name2id(m, mjOBJ_BODY, "base");
+  index.terrain_geom = mj_name2id(m, mjOBJ_GEOM, "floor");
+  index.kind.assign(m->ngeom, GeomKind::kOther);
+  index.foot_of.assign(m->ngeom, -1);
+  const char* legs[kNumFeet] = {"LF", "RF", "LH", "RH"};
+  for (int leg = 0; leg < kNumFeet; ++leg) {
+    const std::string name = legs[leg];
+    const int foot = mj_name2id(m, mjOBJ_GEOM, (name + "_FOOT").c_str());
+    index.kind[foot] = GeomKind::kFoot;
+    index.foot_of[foot] = static_cast<int8_t>(leg);
+    for (const char* part : {"_THIGH", "_SHANK"}) {
+      const int g = mj_name2id(m, mjOBJ_GEOM, (name + part).c_str());
+      index.kind[g] = GeomKind::kPenalized;
+      index.penalized.push_back(g);
+    }
+  }
+  for (const char* part : {"base", "base_front", "base_rear"}) {
+    index.kind[mj_name2id(m, mjOBJ_GEOM, part)] = GeomKind::kBase;
+  }
+  index.kind[index.terrain_geom] = GeomKind::kTerrain;
+  return index;
+}
+
+}  // namespace dppo

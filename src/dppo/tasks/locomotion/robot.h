@@ -1,0 +1,38 @@
+// The quadruped and its scene: the robot model file (anymal_c.xml, compiled into the library)
+// placed on the task's terrain, and the indices of the parts the task reads.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dppo/config/locomotion_config.h"
+#include "dppo/env/mujoco_handles.h"
+#include "dppo/tasks/locomotion/terrain.h"
+
+namespace dppo {
+
+constexpr int kNumJoints = 12;  // LF, RF, LH, RH x (HAA, HFE, KFE)
+constexpr int kNumFeet = 4;
+
+// legged_gym's ANYmal C default pose: HAA 0, HFE +-0.4, KFE -+0.8 (front / hind).
+const std::array<double, kNumJoints>& default_joint_angles();
+// The robot's MJCF text (the file src/dppo/tasks/locomotion/anymal_c.xml).
+const std::string& robot_xml();
+
+// The robot on `terrain` (a height field), or on a flat plane where terrain is null.
+MjModelPtr build_scene(const Terrain* terrain, const ControlConfig& control);
+
+// What each geom is, for reading contacts.
+enum class GeomKind : int8_t { kOther, kTerrain, kFoot, kPenalized, kBase };
+struct RobotIndex {
+  int base_body = -1;
+  int terrain_geom = -1;
+  std::vector<GeomKind> kind;   // [ngeom]
+  std::vector<int8_t> foot_of;  // [ngeom] foot index 0..3 of a foot geom, else -1
+  std::vector<int> penalized;   // geom ids of thighs and shanks
+};
+RobotIndex index_robot(const mjModel* model);
+
+}  // namespace dppo

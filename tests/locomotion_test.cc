@@ -1,0 +1,219 @@
+#include <gtest/gtest.h>
+#include <torch/script.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "dppo/config/config_file.h"
+#include "dppo/tasks/locomotion/locomotion_env.h"
+
+namespace dppo {
+namespace {
+
+TerrainConfig small_terrain() {
+  TerrainConfig c;
+  c.rows = 3, c.cols = 8;
+  c.proportions = {1, 1, 1, 1, 1, 1, 1, 1};  // one column per type
+  return c;
+}
+
+TEST(Terrain, HeightsMatchMuJoCosCollisionSurface) {
+  const Terrain terrain = generate_terrain(small_terrain(), 3);
+  const MjModelPtr model = build_scene(&terrain, ControlConfig{});
+  MjDataPtr data(mj_makeData(model.get()));
+  mj_forward(model.get(), data.get());
+  const int floor = mj_name2id(model.get(), mjOBJ_GEOM, "floor");
+  const HeightField& f = terrain.field;
+  Rng rng(7);
+  std::uniform_real_distribution<double> x(f.x0 + 0.2, f.x0 + (f.nx - 1) * f.resolution - 0.2);
+  std::uniform_real_distribution<double> y(f.y0 + 0.2, f.y0 + (f.ny - 1) * f.resolution - 0.2);
+  double worst = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const mjtNum origin[3] = {x(rng), y(rng), 10.0}, down[3] = {0, 0, -1};
+    const mjtNum distance = mj_rayHfield(model.get(), data.get(), floor, origin, down);
+    ASSERT_GE(distance, 0);
+    worst = std::max(worst, std::abs((10.0 - distance) - f.height_at(origin[0], origin[1])));
+  }
+  EXPECT_LT(worst, 2e-4) << "height field and MuJoCo disagree";
+}
+
+TEST(Terrain, IsDeterministicAndFollowsLeggedGymsParameters) {
+  const TerrainConfig c = small_terrain();
+  const Terrain a = generate_terrain(c, 3);
+  EXPECT_EQ(a.field.heights, generate_terrain(c, 3).field.heights);
+  EXPECT_NE(a.field.heights, generate_terrain(c, 4).field.heights);
+  ASSERT_EQ(a.column_types.size(), 8u);
+  EXPECT_EQ(a.column_types[2], TerrainType::kStairsUp);
+  EXPECT_EQ(a.column_types[7], TerrainType::kFlat);
+  // stairs up on level 2 of 3: steps of 0.05 + 0.18 * 2/3 = 0.17 m every 0.31 m toward the centre
+  const auto& o = a.origin(2, 2);
+  const double outer = a.field.height_at(o[0] - 3.9, o[1]);
+  const double next = a.field.height_at(o[0] - 3.9 + 0.31 + 0.05, o[1]);
+  EXPECT_NEAR(next - outer, 0.17, 0.005 + 1e-6);
+  EXPECT_NEAR(o[2], a.field.height_at(o[0], o[1]), 1e-6);  // spawn on the platform
+  EXPECT_GT(o[2], 1.0);
+  // a gap tile of the hardest level has a 1 m deep ring around its platform
+  const auto& g = a.origin(2, 6);
+  EXPECT_NEAR(a.field.height_at(g[0] + 1.5 + 0.3, g[1]), -1.0, 1e-6);
+  EXPECT_THROW(parse_terrain_type("lava"), std::invalid_argument);
+}
+
+TEST(Observation, LayoutScalesAndHeightScan) {
+  HeightField f;
+  f.nx = f.ny = 41, f.resolution = 0.1, f.x0 = f.y0 = -2.0;
+  f.heights.resize(41 * 41);
+  for (int iy = 0; iy < 41; ++iy)
+    for (int ix = 0; ix < 41; ++ix) f.at(ix, iy) = static_cast<float>(0.1 * (f.x0 + 0.1 * ix));
+  ObservationInput in;
+  in.lin_vel = {1, 0, 0};
+  in.command = {0.5, 0, 1};
+  in.base_position = {0, 0, 0.6};
+  in.beta = -0.7;
+  std::vector<float> obs(locomotion_num_obs(true));
+  ASSERT_EQ(obs.size(), 236u);
+  write_observation(in, &f, NoiseConfig{}, nullptr, obs);
+  EXPECT_FLOAT_EQ(obs[0], 2.0f);    // lin vel x 2
+  EXPECT_FLOAT_EQ(obs[9], 1.0f);    // command vx x 2
+  EXPECT_FLOAT_EQ(obs[11], 0.25f);  // yaw rate x 0.25
+  EXPECT_FLOAT_EQ(obs.back(), -0.7f);
+  // the ground rises 0.1 m per m along x: the first scan point (-0.8, -0.5) is 0.08 m low
+  EXPECT_NEAR(obs[48], 5 * (0.6 - 0.5 + 0.08), 1e-5);
+  // yawed by 90 degrees the scan's x axis points along world y, where the ground is level
+  in.yaw = std::numbers::pi / 2;
+  write_observation(in, &f, NoiseConfig{}, nullptr, obs);
+  EXPECT_NEAR(obs[48], 5 * (0.6 - 0.5 - 0.1 * 0.5), 1e-5);
+  EXPECT_EQ(locomotion_num_obs(false), 49);
+}
+
+TEST(Rewards, TermsAndShapingBaselines) {
+  RewardsConfig config;
+  RewardState s;
+  s.command = {1.0, 0.0, 0.0};
+  s.lin_vel = {0.5, 0.0, 0.0};
+  s.touchdown_air_time = {0.7, 0.0, 0.3, 0.0};
+  const auto terms = reward_terms(config, 0.02);
+  std::vector<double> values;
+  for (const auto& t : terms) values.push_back(t.scale * t.function(s, config));
+  auto value_of = [&](const std::string& name) {
+    for (size_t k = 0; k < terms.size(); ++k)
+      if (terms[k].name == name) return values[k];
+    ADD_FAILURE() << name;
+    return 0.0;
+  };
+  EXPECT_NEAR(value_of("tracking_lin_vel"), 0.02 * std::exp(-0.25 / 0.25), 1e-12);
+  EXPECT_NEAR(value_of("feet_air_time"), 0.02 * ((0.7 - 0.5) + (0.3 - 0.5)), 1e-12);
+  EXPECT_NEAR(value_of("alive"), 0.02, 1e-12);
+  config.scales.orientation = 0;  // zero scales are dropped
+  for (const auto& t : terms) EXPECT_NE(t.name, "orientation");
+
+  double sum = 0;
+  for (double v : values) sum += v;
+  config.only_positive = false;
+  EXPECT_NEAR(combine_rewards(terms, values, config, 0.3), sum, 1e-12);
+  config.shaping = "ppo1";
+  EXPECT_NEAR(combine_rewards(terms, values, config, 2.0), sum + value_of("tracking_lin_vel"),
+              1e-12);
+  config.shaping = "ppo2";
+  EXPECT_NEAR(combine_rewards(terms, values, config, 0.0), sum, 1e-9);
+  EXPECT_LT(combine_rewards(terms, values, config, 0.25), sum);  // averse: low terms weigh more
+  EXPECT_GT(combine_rewards(terms, values, config, -0.25), sum);
+  config.shaping = "none";
+  config.only_positive = true;
+  std::vector<double> negative(values.size(), -1.0);
+  EXPECT_EQ(combine_rewards(terms, negative, config, 0.0), 0.0);
+}
+
+TEST(Actuator, NetworkActuatorReproducesPd) {
+  // a TorchScript actuator that computes PD from the newest history entries
+  torch::jit::Module module("pd_net");
+  module.define(R"(
+    def forward(self, x):
+        return 80.0 * x[:, 0] - 2.0 * x[:, 3]
+  )");
+  const auto path = std::filesystem::temp_directory_path() / "dppo_pd_actuator.pt";
+  module.save(path.string());
+  ControlConfig control;
+  control.actuator = "network";
+  control.actuator_network = path.string();
+  auto network = make_actuator(control);
+  PdActuator pd(80.0, 2.0);
+  double e[kNumJoints], v[kNumJoints], a[kNumJoints], b[kNumJoints];
+  for (int j = 0; j < kNumJoints; ++j) e[j] = 0.1 * j - 0.4, v[j] = 0.3 - 0.05 * j;
+  network->torques(e, v, a);
+  pd.torques(e, v, b);
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_NEAR(a[j], b[j], 1e-4);
+  control.actuator_network = "/nonexistent/actuator.pt";
+  try {
+    make_actuator(control);
+    FAIL();
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("control.actuator_network"), std::string::npos);
+  }
+}
+
+// Runs a robot that keeps its default pose (action 0) in evaluation mode.
+struct Stand {
+  int steps = 0;
+  bool terminated = false;
+  double height = 0;
+};
+Stand stand(const std::string& task, int steps) {
+  TrainConfig config;
+  config.task = task;
+  config.locomotion.terrain = small_terrain();
+  TaskOptions options{true, 0.5};
+  auto world = make_locomotion_world(config, options, task == "locomotion_rough");
+  LocomotionEnv env(world, 0);
+  Rng rng(1);
+  env.reset(rng);
+  const float zero[kNumJoints] = {};
+  Stand s;
+  for (; s.steps < steps && !s.terminated; ++s.steps) s.terminated = env.step(zero, rng).terminated;
+  s.height = env.data()->qpos[2];
+  EXPECT_DOUBLE_EQ(env.beta(), 0.5);
+  return s;
+}
+
+TEST(LocomotionEnv, DefaultPoseStandsOnFlatGroundAndOnATilePlatform) {
+  for (const std::string task : {"locomotion_flat", "locomotion_rough"}) {
+    const Stand s = stand(task, 150);  // 3 s
+    EXPECT_FALSE(s.terminated) << task;
+    EXPECT_EQ(s.steps, 150);
+    if (task == "locomotion_flat") {
+      EXPECT_GT(s.height, 0.5) << task;
+    }
+  }
+}
+
+TEST(LocomotionEnv, SpecsAndEpisodeMetrics) {
+  TrainConfig config;
+  config.locomotion.terrain = small_terrain();
+  auto world = make_locomotion_world(config, {}, true);
+  const EnvSpec spec = locomotion_spec(*world);
+  EXPECT_EQ(spec.num_obs, 236);
+  EXPECT_EQ(spec.num_actions, 12);
+  EXPECT_EQ(spec.beta_column, 235);
+  EXPECT_EQ(spec.episode_metrics[0], "terrain_level");
+  EXPECT_EQ(spec.episode_metrics.back(), "reward/alive");
+  EXPECT_EQ(world->max_steps, 1000);     // 20 s at 50 Hz
+  EXPECT_EQ(world->models.size(), 17u);  // nominal + 16 randomised
+}
+
+TEST(LocomotionConfig, BadValuesNameTheKey) {
+  TrainConfig config;
+  EXPECT_THROW(apply_override(config, "locomotion.terrain.type=lava"), ConfigError);
+  apply_override(config, "locomotion.terrain.proportions=[1, 2]");
+  try {
+    validate(config);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("locomotion.terrain.proportions"), std::string::npos);
+  }
+  config = TrainConfig{};
+  apply_override(config, "locomotion.commands.lin_vel_x=[1, -1]");
+  EXPECT_THROW(validate(config), ConfigError);
+}
+
+}  // namespace
+}  // namespace dppo
