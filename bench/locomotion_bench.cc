@@ -1,6 +1,6 @@
 // Speed of the locomotion task on this machine, next to the raw physics of the same model and
 // terrain measured in the same run:
-//   build/bench/locomotion_bench [--envs 4096] [--steps 50] [--variant flat|rough|both]
+//   build/bench/locomotion_bench [--envs 4096] [--steps 50] [--variant flat|rough|hfield_flat|all]
 // Prints, per variant: raw mj_step/s (1 and 2 threads, with MuJoCo's collision and solver
 // shares), env policy steps/s (1 and 2 threads) and what they cost on top of mj_step, the split
 // of step() into physics / observation / the rest, memory per env, and actor inference time.
@@ -67,7 +67,7 @@ Raw raw_physics(const LocomotionWorld& world, int count, int steps, int threads)
     }
   };
   ThreadPool pool(threads);
-  pool.parallel_for(count, [&](int b, int e) { run(b, e, 20); });  // settle on the ground
+  pool.parallel_for(count, [&](int b, int e) { run(b, e, 100); });  // settle on the ground
   for (auto& d : data) std::memset(d->timer, 0, sizeof(d->timer));
   const auto start = Clock::now();
   pool.parallel_for(count, [&](int b, int e) { run(b, e, steps); });
@@ -134,13 +134,16 @@ double inference_ms(const TrainConfig& config, int num_obs, int count) {
   return seconds(start) * 100.0;
 }
 
+// variants: flat (a plane), rough (legged_gym's terrain mix), hfield_flat (the rough task's
+// height field with every tile flat: the price of the height field itself)
 void report(const std::string& variant, int count, int steps) {
-  const bool rough = variant == "rough";
+  const bool rough = variant != "flat";
   TrainConfig config;
-  config.task = "locomotion_" + variant;
+  config.task = rough ? "locomotion_rough" : "locomotion_flat";
+  if (variant == "hfield_flat") config.locomotion.terrain.type = "flat";
   auto world = make_locomotion_world(config, {}, rough);
   const int decimation = config.locomotion.control.decimation;
-  std::printf("\n== locomotion_%s, %d envs ==\n", variant.c_str(), count);
+  std::printf("\n== %s, %d envs ==\n", variant.c_str(), count);
   const Raw raw1 = raw_physics(*world, count, steps * decimation / 2, 1);
   const Raw raw2 = raw_physics(*world, count, steps * decimation / 2, 2);
   std::printf(
@@ -183,7 +186,7 @@ void report(const std::string& variant, int count, int steps) {
 int main(int argc, char** argv) {
   dppo::ensure_openblas_coretype(argv);
   int count = 4096, steps = 50;
-  std::string variant = "both";
+  std::string variant = "all";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     if (key == "--envs")
@@ -195,7 +198,7 @@ int main(int argc, char** argv) {
   }
   mjcb_time = dppo::clock_us;  // MuJoCo's own timers: collision and solver shares
   torch::set_num_threads(2);
-  for (const std::string v : {"flat", "rough"}) {
-    if (variant == "both" || variant == v) dppo::report(v, count, steps);
+  for (const std::string v : {"flat", "rough", "hfield_flat"}) {
+    if (variant == "all" || variant == v) dppo::report(v, count, steps);
   }
 }

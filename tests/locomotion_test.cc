@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <set>
 
 #include "dppo/config/config_file.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
@@ -184,6 +185,33 @@ TEST(LocomotionEnv, DefaultPoseStandsOnFlatGroundAndOnATilePlatform) {
       EXPECT_GT(s.height, 0.5) << task;
     }
   }
+}
+
+TEST(LocomotionEnv, EvaluationSpawnsAtEveryTileCentreOnce) {
+  TrainConfig config;
+  config.locomotion.terrain = small_terrain();
+  config.locomotion.eval_robots_per_tile = 2;
+  auto world = make_locomotion_world(config, {true, 0.0}, true);
+  const Terrain& t = *world->terrain;
+  std::set<std::pair<int, int>> tiles;
+  Rng rng(3);
+  for (int slot = 0; slot < 2 * t.rows * t.cols; ++slot) {
+    LocomotionEnv env(world, slot);
+    env.reset(rng);
+    const double* q = env.data()->qpos;
+    const int row = static_cast<int>(q[0] / t.tile_length),
+              col = static_cast<int>(q[1] / t.tile_width);
+    EXPECT_NEAR(q[0], t.origin(row, col)[0], 1e-9);  // at the centre
+    EXPECT_NEAR(q[1], t.origin(row, col)[1], 1e-9);
+    EXPECT_EQ(env.terrain_level(), row);
+    tiles.insert({row, col});
+    if (slot == 2) {
+      EXPECT_EQ(tiles.size(), 2u);  // two robots per tile
+    }
+  }
+  EXPECT_EQ(tiles.size(), static_cast<size_t>(t.rows * t.cols));
+  // the first tiles mix levels and types
+  EXPECT_TRUE(tiles.count({1, 1}));
 }
 
 TEST(LocomotionEnv, SpecsAndEpisodeMetrics) {

@@ -109,6 +109,9 @@ struct LocomotionConfig {
   DomainRandConfig domain_rand;
   double episode_length = 20.0;  // s, then a timeout
   int eval_robots_per_tile = 72;
+  // evaluation keeps training's randomisation, noise and pushes (a robustness test; the paper's
+  // protocol, the default, has none: on flat ground every robot then walks the same trajectory)
+  bool eval_randomize = false;
 };
 
 }  // namespace dppo

@@ -16,6 +16,8 @@ std::vector<Field> locomotion_fields(LocomotionConfig& c) {
        1e6},
       {"locomotion.eval_robots_per_tile", &c.eval_robots_per_tile,
        "evaluation: robots spawned per terrain tile", 1, 1e6},
+      {"locomotion.eval_randomize", &c.eval_randomize,
+       "evaluation keeps training's randomisation, noise and pushes (robustness test)"},
       {"locomotion.terrain.rows", &t.rows, "difficulty levels (rows of tiles)", 1, 1000},
       {"locomotion.terrain.cols", &t.cols, "columns of tiles, each of one type", 1, 1000},
       {"locomotion.terrain.tile_length", &t.tile_length, "m, tile size along x", 1, 100},

@@ -16,9 +16,16 @@ namespace {
 class NetworkActuator final : public Actuator {
  public:
   explicit NetworkActuator(const std::string& path) : module_(load(path)) {
+    // a network of the wrong shape fails here, at load, not in the middle of a run
     reset();
     double e[kNumJoints] = {}, v[kNumJoints] = {}, out[kNumJoints];
-    torques(e, v, out);  // fails here, at load, when the shapes are wrong
+    try {
+      torques(e, v, out);
+    } catch (const c10::Error& error) {
+      throw std::runtime_error(
+          "control.actuator_network: '" + path +
+          "' does not map [12, 6] to 12 torques: " + error.what_without_backtrace());
+    }
     reset();
   }
 

@@ -52,7 +52,9 @@ std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& 
   world->models.push_back(
       build_scene(world->field() ? &*world->terrain : nullptr, config.locomotion.control));
   world->index = index_robot(world->models[0].get());
-  if (!options.evaluation) add_randomized_models(*world, config.seed);
+  // evaluation is deterministic unless eval_randomize keeps training's randomisation
+  world->randomize = !options.evaluation || config.locomotion.eval_randomize;
+  if (world->randomize) add_randomized_models(*world, config.seed);
   const auto& control = config.locomotion.control;
   world->policy_dt = control.sim_dt * control.decimation;
   world->terms = reward_terms(config.locomotion.rewards, world->policy_dt);
@@ -83,10 +85,10 @@ LocomotionEnv::LocomotionEnv(std::shared_ptr<const LocomotionWorld> world, int s
       term_sums_(world_->terms.size()),
       term_values_(world_->terms.size()) {
   if (world_->terrain) {
-    // training robots start on levels 0..max_init_level, columns spread evenly over the batch
+    // training robots start spread evenly over the columns and the levels 0..max_init_level
     const Terrain& t = *world_->terrain;
     column_ = slot % t.cols;
-    level_ = std::min(config_.terrain.max_init_level, t.rows - 1);
+    level_ = (slot / t.cols) % (std::min(config_.terrain.max_init_level, t.rows - 1) + 1);
   }
 }
 
@@ -94,7 +96,7 @@ void LocomotionEnv::reset(Rng& rng) {
   if (started_) update_curriculum(rng);
   started_ = true;
   const auto& models = world_->models;
-  model_ = world_->options.evaluation || models.size() == 1
+  model_ = models.size() == 1
                ? models[0].get()
                : models[1 + std::uniform_int_distribution<size_t>(0, models.size() - 2)(rng)].get();
   spawn(rng);
@@ -109,11 +111,11 @@ void LocomotionEnv::reset(Rng& rng) {
   std::fill(term_sums_.begin(), term_sums_.end(), 0.0);
   for (int j = 0; j < kNumJoints; ++j) last_dof_vel_[j] = data_->qvel[6 + j];
   write_observation(observation_input(), world_->field(), config_.noise,
-                    world_->options.evaluation ? nullptr : &rng, obs_);
+                    world_->randomize ? &rng : nullptr, obs_);
 }
 
-// Places the robot: evaluation robots stand at tile centres with a uniform yaw; training robots
-// get legged_gym's random offsets, joint scaling and base velocities.
+// Places the robot: evaluation robots stand at tile centres with a uniform yaw, training robots
+// anywhere within 1 m; randomised robots get legged_gym's joint scaling and base velocities.
 void LocomotionEnv::spawn(Rng& rng) {
   const bool eval = world_->options.evaluation;
   mj_resetData(model_, data_.get());
@@ -121,7 +123,9 @@ void LocomotionEnv::spawn(Rng& rng) {
     const Terrain& t = *world_->terrain;
     if (eval) {
       const int tile = (slot_ / std::max(1, config_.eval_robots_per_tile)) % (t.rows * t.cols);
-      level_ = tile % t.rows, column_ = tile / t.rows;  // levels first, then columns
+      // a diagonal walk over the grid: any prefix of tiles mixes levels and terrain types
+      level_ = tile % t.rows;
+      column_ = (tile / t.rows + level_) % t.cols;
     }
     origin_ = t.origin(level_, column_);
   }
@@ -133,8 +137,11 @@ void LocomotionEnv::spawn(Rng& rng) {
   q[2] = origin_[2] + 0.6;
   q[3] = std::cos(0.5 * yaw), q[4] = 0, q[5] = 0, q[6] = std::sin(0.5 * yaw);
   const auto& pose = default_joint_angles();
-  for (int j = 0; j < kNumJoints; ++j) q[7 + j] = pose[j] * (eval ? 1.0 : uniform(rng, 0.5, 1.5));
-  if (!eval) {
+  const bool randomize = world_->randomize;
+  for (int j = 0; j < kNumJoints; ++j) {
+    q[7 + j] = pose[j] * (randomize ? uniform(rng, 0.5, 1.5) : 1.0);
+  }
+  if (randomize) {
     for (int k = 0; k < 6; ++k) data_->qvel[k] = uniform(rng, -0.5, 0.5);
   }
   mj_forward(model_, data_.get());
@@ -319,7 +326,7 @@ Env::StepResult LocomotionEnv::step(const float* action, Rng& rng) {
   if (!eval && steps_ % std::max(1L, std::lround(interval)) == 0) resample_command(rng);
   const auto& dr = config_.domain_rand;
   const long push_every = std::max(1L, std::lround(dr.push_interval / world_->policy_dt));
-  if (!eval && dr.push && steps_ % push_every == 0) {
+  if (world_->randomize && dr.push && steps_ % push_every == 0) {
     data_->qvel[0] = uniform(rng, -dr.push_velocity, dr.push_velocity);
     data_->qvel[1] = uniform(rng, -dr.push_velocity, dr.push_velocity);
   }
@@ -336,8 +343,8 @@ Env::StepResult LocomotionEnv::step(const float* action, Rng& rng) {
   result.timed_out = steps_ >= world_->max_steps || outside;
   if (!unstable_) {
     const auto observe_start = std::chrono::steady_clock::now();
-    write_observation(observation_input(), world_->field(), config_.noise, eval ? nullptr : &rng,
-                      obs_);
+    write_observation(observation_input(), world_->field(), config_.noise,
+                      world_->randomize ? &rng : nullptr, obs_);
     profile_.observation_s += seconds_since(observe_start);
   }
   profile_.total_s += seconds_since(start);

@@ -26,6 +26,7 @@ struct LocomotionWorld {
   std::vector<MjModelPtr> models;  // [0] nominal; [1..] randomised friction and base mass
   RobotIndex index;
   std::vector<RewardTerm> terms;
+  bool randomize = true;  // domain randomisation, noise, pushes, random initial states
   double policy_dt = 0.02;
   int max_steps = 1000;
 

@@ -65,26 +65,34 @@ MjModelPtr build_scene(const Terrain* terrain, const ControlConfig& control) {
   return model;
 }
 
+namespace {
+int id_of(const mjModel* m, mjtObj type, const std::string& name) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id < 0) throw std::runtime_error("robot model: no element named '" + name + "'");
+  return id;
+}
+}  // namespace
+
 RobotIndex index_robot(const mjModel* m) {
   RobotIndex index;
-  index.base_body = mj_name2id(m, mjOBJ_BODY, "base");
-  index.terrain_geom = mj_name2id(m, mjOBJ_GEOM, "floor");
+  index.base_body = id_of(m, mjOBJ_BODY, "base");
+  index.terrain_geom = id_of(m, mjOBJ_GEOM, "floor");
   index.kind.assign(m->ngeom, GeomKind::kOther);
   index.foot_of.assign(m->ngeom, -1);
   const char* legs[kNumFeet] = {"LF", "RF", "LH", "RH"};
   for (int leg = 0; leg < kNumFeet; ++leg) {
     const std::string name = legs[leg];
-    const int foot = mj_name2id(m, mjOBJ_GEOM, (name + "_FOOT").c_str());
+    const int foot = id_of(m, mjOBJ_GEOM, name + "_FOOT");
     index.kind[foot] = GeomKind::kFoot;
     index.foot_of[foot] = static_cast<int8_t>(leg);
     for (const char* part : {"_THIGH", "_SHANK"}) {
-      const int g = mj_name2id(m, mjOBJ_GEOM, (name + part).c_str());
+      const int g = id_of(m, mjOBJ_GEOM, name + part);
       index.kind[g] = GeomKind::kPenalized;
       index.penalized.push_back(g);
     }
   }
   for (const char* part : {"base", "base_front", "base_rear"}) {
-    index.kind[mj_name2id(m, mjOBJ_GEOM, part)] = GeomKind::kBase;
+    index.kind[id_of(m, mjOBJ_GEOM, part)] = GeomKind::kBase;
   }
   index.kind[index.terrain_geom] = GeomKind::kTerrain;
   return index;
