@@ -214,6 +214,67 @@ TEST(LocomotionEnv, EvaluationSpawnsAtEveryTileCentreOnce) {
   EXPECT_TRUE(tiles.count({1, 1}));
 }
 
+TEST(LocomotionEnv, TerrainCurriculumMovesByDistanceWalked) {
+  TrainConfig config;
+  config.locomotion.terrain = small_terrain();  // 3 levels
+  auto world = make_locomotion_world(config, {}, true);
+  const Terrain& t = *world->terrain;
+  LocomotionEnv env(world, 0);  // column 0, starts on level 0
+  Rng rng(5);
+  env.reset(rng);
+  ASSERT_EQ(env.terrain_level(), 0);
+  // up after more than half a tile (4 m), down after less than half the commanded distance
+  auto walk_and_reset = [&](double distance, double speed = 1.0) {
+    const auto& origin = t.origin(env.terrain_level(), 0);
+    env.set_command(speed, 0.0, 0.0);
+    env.data()->qpos[0] = origin[0] + distance;
+    env.data()->qpos[1] = origin[1];
+    env.reset(rng);
+    return env.terrain_level();
+  };
+  EXPECT_EQ(walk_and_reset(4.5), 1);
+  EXPECT_EQ(walk_and_reset(3.9), 0);  // less than half of 1 m/s x 20 s
+  EXPECT_EQ(walk_and_reset(0.0), 0);  // not below the easiest level
+  EXPECT_EQ(walk_and_reset(6.0), 1);
+  EXPECT_EQ(walk_and_reset(3.5, 0.3), 1);  // more than half of 0.3 m/s x 20 s: stays
+  EXPECT_EQ(walk_and_reset(6.0), 2);
+  const int after_top = walk_and_reset(6.0);  // past the hardest level: a random level
+  EXPECT_GE(after_top, 0);
+  EXPECT_LT(after_top, t.rows);
+}
+
+TEST(LocomotionEnv, PenaltyCurriculumScalesTorqueAndMotionPenalties) {
+  TrainConfig config;
+  auto world = make_locomotion_world(config, {true, 0.0}, false);
+  const EnvSpec spec = locomotion_spec(*world);
+  auto sums = [&](int64_t trained) {
+    LocomotionEnv env(world, 0);
+    env.set_trained_steps(trained);
+    Rng rng(1);
+    env.reset(rng);
+    float action[kNumJoints];
+    for (int k = 0; k < 20; ++k) {
+      for (int j = 0; j < kNumJoints; ++j) action[j] = 0.3f * std::sin(0.5f * k + j);
+      env.step(action, rng);
+    }
+    std::vector<double> out(spec.episode_metrics.size());
+    env.episode_metrics(out.data());
+    return out;
+  };
+  const auto fresh = sums(0), trained = sums(config.locomotion.rewards.penalty_steps);
+  for (size_t m = 0; m < fresh.size(); ++m) {
+    const std::string& name = spec.episode_metrics[m];
+    if (name == "reward/torques" || name == "reward/dof_acc" || name == "reward/action_rate") {
+      EXPECT_NEAR(fresh[m], config.locomotion.rewards.penalty_start * trained[m],
+                  5e-3 * std::abs(trained[m]))  // the factor grows a little over the 20 steps
+          << name;
+      EXPECT_NE(trained[m], 0.0) << name;
+    } else if (name == "reward/alive") {
+      EXPECT_DOUBLE_EQ(fresh[m], trained[m]);
+    }
+  }
+}
+
 TEST(LocomotionEnv, SpecsAndEpisodeMetrics) {
   TrainConfig config;
   config.locomotion.terrain = small_terrain();

@@ -54,6 +54,9 @@ class VecEnv {
   virtual std::span<const uint8_t> timed_out() const = 0;   // [num_envs]
   // Episodes finished since the last call, in env order.
   virtual std::vector<EpisodeRecord> take_finished_episodes() = 0;
+  // Tells the envs how many steps each has already trained for (a resumed run), so that
+  // schedules driven by training time continue instead of restarting.
+  virtual void set_trained_steps(int64_t steps_per_env) {}
 };
 
 // One environment instance, stepped by EnvPool.
@@ -70,6 +73,7 @@ class Env {
   virtual void observe(float* obs) const = 0;
   // Values of EnvSpec::episode_metrics for the episode that just ended.
   virtual void episode_metrics(double* out) const {}
+  virtual void set_trained_steps(int64_t steps) {}
 };
 
 using EnvFactory = std::function<std::unique_ptr<Env>()>;
@@ -88,6 +92,9 @@ class EnvPool final : public VecEnv {
   std::span<const uint8_t> terminated() const override { return terminated_; }
   std::span<const uint8_t> timed_out() const override { return timed_out_; }
   std::vector<EpisodeRecord> take_finished_episodes() override;
+  void set_trained_steps(int64_t steps_per_env) override {
+    for (auto& env : envs_) env->set_trained_steps(steps_per_env);
+  }
   // The instance behind env i (viewers, profiling).
   const Env& env(int i) const { return *envs_[i]; }
 

@@ -110,6 +110,7 @@ TrainResult Loop::run() {
   std::ofstream(options_.run_dir / "config.toml") << to_toml(config_);
   // a resumed run starts fresh episodes, seeded by where it resumes
   env_->reset(mix_seed(config_.seed, state_.iteration));
+  env_->set_trained_steps(state_.total_steps / env_->num_envs());
   Rollout rollout(config_.runner.steps_per_env, env_->num_envs(), policy_->shape());
   TrainResult result;
   while (state_.iteration < config_.runner.iterations) {

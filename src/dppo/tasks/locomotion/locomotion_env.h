@@ -55,10 +55,12 @@ class LocomotionEnv final : public Env {
   StepResult step(const float* action, Rng& rng) override;
   void observe(float* obs) const override;
   void episode_metrics(double* out) const override;
+  void set_trained_steps(int64_t steps) override { lifetime_steps_ = steps; }
 
   // for viewers and tests
   const mjModel* model() const { return model_; }
   const mjData* data() const { return data_.get(); }
+  mjData* data() { return data_.get(); }  // e.g. to move the robot in a viewer
   void set_command(double vx, double vy, double yaw_rate);
   void set_beta(double beta) { beta_ = beta; }
   double beta() const { return beta_; }
