@@ -40,11 +40,10 @@ struct Raw {
   double steps_per_s = 0, collision_share = 0, solver_share = 0;
 };
 
-// mj_step on `count` robots held in the default pose by PD, spread over the terrain's tiles.
-Raw raw_physics(const LocomotionWorld& world, int count, int steps, int threads) {
+// `count` robots in the default pose, spread over the terrain's tiles.
+std::vector<MjDataPtr> standing_robots(const LocomotionWorld& world, int count) {
   const mjModel* m = world.models[0].get();
   std::vector<MjDataPtr> data;
-  const auto& pose = default_joint_angles();
   for (int i = 0; i < count; ++i) {
     data.emplace_back(mj_makeData(m));
     mjData* d = data.back().get();
@@ -53,8 +52,15 @@ Raw raw_physics(const LocomotionWorld& world, int count, int steps, int threads)
       const auto& o = t.origin((i / t.cols) % t.rows, i % t.cols);
       d->qpos[0] = o[0], d->qpos[1] = o[1], d->qpos[2] = o[2] + 0.6;
     }
-    for (int j = 0; j < kNumJoints; ++j) d->qpos[7 + j] = pose[j];
+    for (int j = 0; j < kNumJoints; ++j) d->qpos[7 + j] = default_joint_angles()[j];
   }
+  return data;
+}
+
+// mj_step alone on robots held toward the default pose by PD, after `settle` unmeasured steps.
+Raw raw_physics(const mjModel* m, std::vector<MjDataPtr>& data, int settle, int steps,
+                int threads) {
+  const auto& pose = default_joint_angles();
   auto run = [&](int begin, int end, int n) {
     for (int s = 0; s < n; ++s) {
       for (int i = begin; i < end; ++i) {
@@ -66,8 +72,9 @@ Raw raw_physics(const LocomotionWorld& world, int count, int steps, int threads)
       }
     }
   };
+  const int count = static_cast<int>(data.size());
   ThreadPool pool(threads);
-  pool.parallel_for(count, [&](int b, int e) { run(b, e, 100); });  // settle on the ground
+  pool.parallel_for(count, [&](int b, int e) { run(b, e, settle); });
   for (auto& d : data) std::memset(d->timer, 0, sizeof(d->timer));
   const auto start = Clock::now();
   pool.parallel_for(count, [&](int b, int e) { run(b, e, steps); });
@@ -85,6 +92,7 @@ Raw raw_physics(const LocomotionWorld& world, int count, int steps, int threads)
 
 struct EnvRun {
   double steps_per_s = 0, mb_per_env = 0;
+  double replay_steps_per_s = 0;  // raw mj_step continuing from the env's own states
   StepProfile profile;
 };
 
@@ -121,6 +129,14 @@ EnvRun env_steps(const TrainConfig& config, bool rough, int count, int steps, in
     run.profile.observation_s += p.observation_s - start_profiles[i].observation_s;
     run.profile.total_s += p.total_s - start_profiles[i].total_s;
   }
+  // the same robots in the same states (standing, walking, falling) under raw mj_step
+  const mjModel* m = dynamic_cast<const LocomotionEnv&>(pool.env(0)).model();
+  std::vector<MjDataPtr> copies;
+  for (int i = 0; i < count; ++i) {
+    copies.emplace_back(mj_makeData(m));
+    mj_copyData(copies.back().get(), m, dynamic_cast<const LocomotionEnv&>(pool.env(i)).data());
+  }
+  run.replay_steps_per_s = raw_physics(m, copies, 0, steps, threads).steps_per_s;
   return run;
 }
 
@@ -144,8 +160,11 @@ void report(const std::string& variant, int count, int steps) {
   auto world = make_locomotion_world(config, {}, rough);
   const int decimation = config.locomotion.control.decimation;
   std::printf("\n== %s, %d envs ==\n", variant.c_str(), count);
-  const Raw raw1 = raw_physics(*world, count, steps * decimation / 2, 1);
-  const Raw raw2 = raw_physics(*world, count, steps * decimation / 2, 2);
+  auto robots = standing_robots(*world, count);
+  const mjModel* m = world->models[0].get();
+  const Raw raw1 = raw_physics(m, robots, 100, steps * decimation / 2, 1);
+  const Raw raw2 = raw_physics(m, robots, 0, steps * decimation / 2, 2);
+  robots.clear();
   std::printf(
       "raw mj_step/s: 1 thread %.0f, 2 threads %.0f (x%.2f); collision %.0f%%, "
       "solver %.0f%% of mj_step\n",
@@ -166,9 +185,11 @@ void report(const std::string& variant, int count, int steps) {
       100 * (p.total_s - p.physics_s - p.observation_s) / p.physics_s,
       100 * (count * static_cast<double>(steps) / env1.steps_per_s - p.total_s) / p.physics_s);
   std::printf(
-      "env vs raw: env runs at %.0f%% of the raw mj_step rate (1 thread; the states "
-      "differ: the env's robots fall and reset)\n",
-      100 * env1.steps_per_s * decimation / raw1.steps_per_s);
+      "env vs raw mj_step on the env's own states (1 thread): %.0f vs %.0f mj_step/s: "
+      "the env adds %.1f%% (standing robots step %.1fx faster than these)\n",
+      env1.steps_per_s * decimation, env1.replay_steps_per_s,
+      100 * (env1.replay_steps_per_s / (env1.steps_per_s * decimation) - 1),
+      raw1.steps_per_s / env1.replay_steps_per_s);
   MjDataPtr one(mj_makeData(world->models[0].get()));
   std::printf("memory: %.2f MB per env (resident growth / envs; one mjData is %.2f MB)\n",
               env1.mb_per_env, (one->nbuffer + one->nstack * sizeof(mjtNum)) / 1e6);

@@ -4,18 +4,10 @@
 
 namespace dppo {
 
-namespace {
-std::pair<int, int> chunk(int n, int parts, int index) {
-  const int base = n / parts, extra = n % parts;
-  const int begin = index * base + std::min(index, extra);
-  return {begin, begin + base + (index < extra ? 1 : 0)};
-}
-}  // namespace
-
 ThreadPool::ThreadPool(int num_threads) {
   if (num_threads <= 0)
     num_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  for (int i = 1; i < num_threads; ++i) workers_.emplace_back([this, i] { work(i); });
+  for (int i = 1; i < num_threads; ++i) workers_.emplace_back([this] { work(); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -27,6 +19,12 @@ ThreadPool::~ThreadPool() {
   for (auto& w : workers_) w.join();
 }
 
+void ThreadPool::run_blocks() {
+  for (int begin = next_.fetch_add(block_); begin < n_; begin = next_.fetch_add(block_)) {
+    (*body_)(begin, std::min(begin + block_, n_));
+  }
+}
+
 void ThreadPool::parallel_for(int n, const std::function<void(int, int)>& body) {
   if (workers_.empty() || n < 2) {
     body(0, n);
@@ -36,27 +34,26 @@ void ThreadPool::parallel_for(int n, const std::function<void(int, int)>& body) 
     std::lock_guard lock(mutex_);
     body_ = &body;
     n_ = n;
+    block_ = std::max(1, n / (8 * size()));  // ~8 blocks per thread balance uneven items
+    next_.store(0);
     pending_ = static_cast<int>(workers_.size());
     ++generation_;
   }
   wake_.notify_all();
-  const auto [begin, end] = chunk(n, size(), 0);
-  body(begin, end);
+  run_blocks();
   std::unique_lock lock(mutex_);
   finished_.wait(lock, [this] { return pending_ == 0; });
 }
 
-void ThreadPool::work(int index) {
+void ThreadPool::work() {
   long seen = 0;
   while (true) {
     std::unique_lock lock(mutex_);
     wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
     if (stopping_) return;
     seen = generation_;
-    const auto* body = body_;
-    const auto [begin, end] = chunk(n_, size(), index);
     lock.unlock();
-    if (begin < end) (*body)(begin, end);
+    run_blocks();
     lock.lock();
     if (--pending_ == 0) finished_.notify_one();
   }
