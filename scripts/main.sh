@@ -2,7 +2,7 @@
 # The main job: installs dependencies, builds, trains a risk-aware DPPO-Wang quadruped policy and
 # prints its evaluation table (return, early terminations, velocity error per beta).
 #   scripts/main.sh [flat|rough|risky_bridge] [RUN_DIR]
-# flat (default): configs/locomotion_flat.toml, about an hour on 2 cores;
+# flat (default): configs/locomotion_flat.toml, about 35 minutes on 2 cores;
 # rough: configs/locomotion_rough.toml, several hours; risky_bridge: the 5-minute risk testbed.
 set -euo pipefail
 cd "$(dirname "$0")/.."

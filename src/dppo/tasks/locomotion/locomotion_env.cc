@@ -26,53 +26,7 @@ double yaw_of(const mjtNum* q) {  // quaternion w, x, y, z
   return std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
 }
 
-// Copies of the model whose terrain friction and base mass are drawn from the configured ranges
-// (legged_gym also buckets friction); envs pick one at reset.
-void add_randomized_models(LocomotionWorld& world, uint64_t seed) {
-  const auto& dr = world.config.domain_rand;
-  Rng rng(mix_seed(seed, 0x6d6f64656cULL));
-  for (int k = 0; k < dr.model_buckets; ++k) {
-    MjModelPtr copy(mj_copyModel(nullptr, world.models[0].get()));
-    copy->geom_friction[3 * world.index.terrain_geom] = uniform(rng, dr.friction);
-    copy->body_mass[world.index.base_body] += uniform(rng, dr.added_mass);
-    world.models.push_back(std::move(copy));
-  }
-}
-
 }  // namespace
-
-std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& config,
-                                                             const TaskOptions& options,
-                                                             bool rough) {
-  auto world = std::make_shared<LocomotionWorld>();
-  world->config = config.locomotion;
-  world->options = options;
-  world->beta_range = beta_range(config);
-  if (rough) world->terrain = generate_terrain(config.locomotion.terrain, config.seed);
-  world->models.push_back(
-      build_scene(world->field() ? &*world->terrain : nullptr, config.locomotion.control));
-  world->index = index_robot(world->models[0].get());
-  // evaluation is deterministic unless eval_randomize keeps training's randomisation
-  world->randomize = !options.evaluation || config.locomotion.eval_randomize;
-  if (world->randomize) add_randomized_models(*world, config.seed);
-  const auto& control = config.locomotion.control;
-  world->policy_dt = control.sim_dt * control.decimation;
-  world->terms = reward_terms(config.locomotion.rewards, world->policy_dt);
-  world->max_steps = std::max(
-      1, static_cast<int>(std::lround(config.locomotion.episode_length / world->policy_dt)));
-  return world;
-}
-
-EnvSpec locomotion_spec(const LocomotionWorld& world) {
-  EnvSpec spec;
-  spec.num_obs = locomotion_num_obs(world.terrain.has_value());
-  spec.num_actions = kNumJoints;
-  spec.beta_column = spec.num_obs - 1;
-  spec.episode_metrics = {"terrain_level", "lin_vel_error", "ang_vel_error", "base_contact",
-                          "unstable"};
-  for (const auto& term : world.terms) spec.episode_metrics.push_back("reward/" + term.name);
-  return spec;
-}
 
 LocomotionEnv::LocomotionEnv(std::shared_ptr<const LocomotionWorld> world, int slot)
     : world_(std::move(world)),
@@ -281,19 +235,8 @@ ObservationInput LocomotionEnv::observation_input() const {
   return in;
 }
 
-Env::StepResult LocomotionEnv::step(const float* action, Rng& rng) {
-  const bool eval = world_->options.evaluation;
-  const auto start = std::chrono::steady_clock::now();
-  simulate(action);
-  profile_.physics_s += seconds_since(start);
-  ++steps_, ++lifetime_steps_, ++profile_.steps;
-
-  // the command: heading becomes a yaw rate; commands, beta and pushes on their schedules
-  if (heading_command_) {
-    const auto& c = config_.commands;
-    const double error = wrap_angle(heading_ - yaw_of(data_->qpos + 3));
-    command_[2] = std::clamp(c.heading_gain * error, -c.max_yaw_rate, c.max_yaw_rate);
-  }
+// The state the reward terms read after a policy step; updates the contacts and air times.
+RewardState LocomotionEnv::reward_state() {
   RewardState state;
   fill_base_state(state);
   state.dt = world_->policy_dt;
@@ -305,8 +248,12 @@ Env::StepResult LocomotionEnv::step(const float* action, Rng& rng) {
   }
   last_dof_vel_ = state.dof_vel;
   read_contacts(state);
+  return state;
+}
 
-  // rewards, the penalty curriculum on joint motion and torques
+// The terms (the torque / joint-motion ones scaled by the penalty curriculum), their episode
+// sums, and the reward they combine into.
+double LocomotionEnv::reward(const RewardState& state) {
   const auto& rc = config_.rewards;
   const double ramp =
       std::min(1.0, static_cast<double>(lifetime_steps_) / std::max(1, rc.penalty_steps));
@@ -317,30 +264,54 @@ Env::StepResult LocomotionEnv::step(const float* action, Rng& rng) {
         terms[k].scale * terms[k].function(state, rc) * (terms[k].curriculum ? curriculum : 1.0);
     term_sums_[k] += term_values_[k];
   }
-  StepResult result;
-  result.reward = static_cast<float>(combine_rewards(terms, term_values_, rc, beta_));
-  lin_vel_error_sum_ += std::hypot(command_[0] - state.lin_vel[0], command_[1] - state.lin_vel[1]);
-  ang_vel_error_sum_ += std::abs(command_[2] - state.ang_vel[2]);
+  return combine_rewards(terms, term_values_, rc, beta_);
+}
 
+// New commands and beta, and pushes, on their schedules (training only).
+void LocomotionEnv::run_schedules(Rng& rng) {
   const double interval = config_.commands.resampling_time / world_->policy_dt;
-  if (!eval && steps_ % std::max(1L, std::lround(interval)) == 0) resample_command(rng);
+  if (!world_->options.evaluation && steps_ % std::max(1L, std::lround(interval)) == 0) {
+    resample_command(rng);
+  }
   const auto& dr = config_.domain_rand;
   const long push_every = std::max(1L, std::lround(dr.push_interval / world_->policy_dt));
   if (world_->randomize && dr.push && steps_ % push_every == 0) {
     data_->qvel[0] = uniform(rng, -dr.push_velocity, dr.push_velocity);
     data_->qvel[1] = uniform(rng, -dr.push_velocity, dr.push_velocity);
   }
+}
 
-  // terminations and timeouts (leaving the terrain is a timeout: nothing the robot did wrong)
-  result.terminated = base_contact_ || unstable_;
-  bool outside = false;
-  if (const HeightField* f = world_->field()) {
-    const double x = data_->qpos[0] - f->x0, y = data_->qpos[1] - f->y0;
-    const double margin = 1.0;
-    outside = x < margin || y < margin || x > (f->nx - 1) * f->resolution - margin ||
-              y > (f->ny - 1) * f->resolution - margin;
+bool LocomotionEnv::outside_terrain() const {
+  const HeightField* f = world_->field();
+  if (!f) return false;
+  const double margin = 1.0;  // m
+  const double x = data_->qpos[0] - f->x0, y = data_->qpos[1] - f->y0;
+  return x < margin || y < margin || x > (f->nx - 1) * f->resolution - margin ||
+         y > (f->ny - 1) * f->resolution - margin;
+}
+
+Env::StepResult LocomotionEnv::step(const float* action, Rng& rng) {
+  const auto start = std::chrono::steady_clock::now();
+  simulate(action);
+  profile_.physics_s += seconds_since(start);
+  ++steps_, ++lifetime_steps_, ++profile_.steps;
+
+  // a heading command becomes a yaw rate
+  if (heading_command_) {
+    const auto& c = config_.commands;
+    const double error = wrap_angle(heading_ - yaw_of(data_->qpos + 3));
+    command_[2] = std::clamp(c.heading_gain * error, -c.max_yaw_rate, c.max_yaw_rate);
   }
-  result.timed_out = steps_ >= world_->max_steps || outside;
+  const RewardState state = reward_state();
+  StepResult result;
+  result.reward = static_cast<float>(reward(state));
+  lin_vel_error_sum_ += std::hypot(command_[0] - state.lin_vel[0], command_[1] - state.lin_vel[1]);
+  ang_vel_error_sum_ += std::abs(command_[2] - state.ang_vel[2]);
+  run_schedules(rng);
+
+  // leaving the terrain is a timeout: nothing the robot did wrong
+  result.terminated = base_contact_ || unstable_;
+  result.timed_out = steps_ >= world_->max_steps || outside_terrain();
   if (!unstable_) {
     const auto observe_start = std::chrono::steady_clock::now();
     write_observation(observation_input(), world_->field(), config_.noise,
@@ -363,29 +334,6 @@ void LocomotionEnv::episode_metrics(double* out) const {
   // per-term sums per second of the full episode length (legged_gym's episode/rew_ logs)
   for (size_t k = 0; k < term_sums_.size(); ++k)
     out[5 + k] = term_sums_[k] / config_.episode_length;
-}
-
-namespace {
-
-std::unique_ptr<VecEnv> make_locomotion(const TrainConfig& config, const TaskOptions& options,
-                                        int num_envs, bool rough) {
-  auto world = make_locomotion_world(config, options, rough);
-  int slot = 0;
-  return std::make_unique<EnvPool>(
-      locomotion_spec(*world), [&] { return std::make_unique<LocomotionEnv>(world, slot++); },
-      num_envs, config.env.num_threads);
-}
-
-}  // namespace
-
-std::unique_ptr<VecEnv> make_locomotion_flat(const TrainConfig& config, const TaskOptions& options,
-                                             int num_envs) {
-  return make_locomotion(config, options, num_envs, false);
-}
-
-std::unique_ptr<VecEnv> make_locomotion_rough(const TrainConfig& config, const TaskOptions& options,
-                                              int num_envs) {
-  return make_locomotion(config, options, num_envs, true);
 }
 
 }  // namespace dppo

@@ -72,6 +72,10 @@ class LocomotionEnv final : public Env {
   void resample_command(Rng& rng);
   void simulate(const float* action);
   void read_contacts(RewardState& state);
+  RewardState reward_state();
+  double reward(const RewardState& state);
+  void run_schedules(Rng& rng);
+  bool outside_terrain() const;
   void update_curriculum(Rng& rng);
   ObservationInput observation_input() const;
   void fill_base_state(RewardState& state) const;
