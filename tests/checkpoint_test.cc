@@ -30,7 +30,7 @@ TEST(Checkpoint, RoundTripGivesIdenticalActionsValuesAndState) {
   adam.step();
   auto generator = at::make_generator<at::CPUGeneratorImpl>(42);
   const auto dir = temp_dir("roundtrip");
-  save_checkpoint(dir / "c.pt", config, policy, adam, generator, {17, 1000, 2.5, 3e-4});
+  save_checkpoint(dir / "c.pt", config, policy, adam, generator, {17, 1000, 2.5, 3e-4, {3, 1, 4}});
   EXPECT_FALSE(std::filesystem::exists(dir / "c.pt.tmp"));
 
   auto loaded = load_policy(dir / "c.pt");
@@ -51,6 +51,7 @@ TEST(Checkpoint, RoundTripGivesIdenticalActionsValuesAndState) {
   const auto state = restore_checkpoint(dir / "c.pt", other, other_adam, other_generator);
   EXPECT_EQ(state.iteration, 17);
   EXPECT_DOUBLE_EQ(state.learning_rate, 3e-4);
+  EXPECT_EQ(state.env_state, (std::vector<int64_t>{3, 1, 4}));
   EXPECT_TRUE(torch::equal(torch::rand({4}, generator), torch::rand({4}, other_generator)));
   EXPECT_TRUE(torch::equal(other->normalizer->mean(), policy->normalizer->mean()));
 }

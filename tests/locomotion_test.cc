@@ -8,6 +8,7 @@
 
 #include "dppo/config/config_file.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
+#include "dppo/tasks/registry.h"
 
 namespace dppo {
 namespace {
@@ -241,6 +242,29 @@ TEST(LocomotionEnv, TerrainCurriculumMovesByDistanceWalked) {
   const int after_top = walk_and_reset(6.0);  // past the hardest level: a random level
   EXPECT_GE(after_top, 0);
   EXPECT_LT(after_top, t.rows);
+}
+
+TEST(LocomotionEnv, TerrainLevelsSurviveAResume) {
+  TrainConfig config;
+  config.task = "locomotion_rough";
+  config.locomotion.terrain = small_terrain();
+  auto first = make_task(config, {}, 6);
+  first->reset(1);
+  std::vector<int64_t> levels = first->curriculum_state();
+  ASSERT_EQ(levels.size(), 6u);
+  levels = {2, 1, 0, 2, 2, 1};  // as if the curriculum had moved them
+  auto resumed = make_task(config, {}, 6);
+  resumed->restore_curriculum_state(levels);
+  resumed->reset(2);
+  EXPECT_EQ(resumed->curriculum_state(), levels);
+  auto& pool = dynamic_cast<EnvPool&>(*resumed);
+  const Terrain& t = *make_locomotion_world(config, {}, true)->terrain;
+  for (int i = 0; i < 6; ++i) {  // and they spawn there (within 1 m of the tile centre)
+    const double x = dynamic_cast<const LocomotionEnv&>(pool.env(i)).data()->qpos[0];
+    EXPECT_NEAR(x, t.origin(static_cast<int>(levels[i]), i % t.cols)[0], 1.0 + 1e-9);
+  }
+  EXPECT_THROW(resumed->restore_curriculum_state(std::vector<int64_t>{1, 2}),
+               std::invalid_argument);
 }
 
 TEST(LocomotionEnv, PenaltyCurriculumScalesTorqueAndMotionPenalties) {

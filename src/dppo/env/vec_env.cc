@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace dppo {
 
@@ -73,6 +74,27 @@ void EnvPool::step_env(int i, const float* action) {
     running_length_[i] = 0;
   }
   env.observe(obs);
+}
+
+std::vector<int64_t> EnvPool::curriculum_state() const {
+  std::vector<int64_t> all;
+  for (const auto& env : envs_) {
+    const auto state = env->curriculum_state();
+    all.insert(all.end(), state.begin(), state.end());
+  }
+  return all;
+}
+
+void EnvPool::restore_curriculum_state(std::span<const int64_t> state) {
+  const size_t per_env = envs_.front()->curriculum_state().size();
+  if (state.size() != per_env * envs_.size()) {
+    throw std::invalid_argument("curriculum state of " + std::to_string(state.size()) +
+                                " values does not fit " + std::to_string(envs_.size()) +
+                                " envs of " + std::to_string(per_env) + " values");
+  }
+  for (size_t i = 0; i < envs_.size(); ++i) {
+    envs_[i]->restore_curriculum_state(state.subspan(i * per_env, per_env));
+  }
 }
 
 std::vector<EpisodeRecord> EnvPool::take_finished_episodes() {

@@ -57,6 +57,10 @@ class VecEnv {
   // Tells the envs how many steps each has already trained for (a resumed run), so that
   // schedules driven by training time continue instead of restarting.
   virtual void set_trained_steps(int64_t steps_per_env) {}
+  // What a resumed run must get back besides the policy (e.g. terrain levels); restore it
+  // before reset(). Throws std::invalid_argument when the state does not fit the batch.
+  virtual std::vector<int64_t> curriculum_state() const { return {}; }
+  virtual void restore_curriculum_state(std::span<const int64_t> state) {}
 };
 
 // One environment instance, stepped by EnvPool.
@@ -74,6 +78,9 @@ class Env {
   // Values of EnvSpec::episode_metrics for the episode that just ended.
   virtual void episode_metrics(double* out) const {}
   virtual void set_trained_steps(int64_t steps) {}
+  // A fixed number of values per env (0 = none).
+  virtual std::vector<int64_t> curriculum_state() const { return {}; }
+  virtual void restore_curriculum_state(std::span<const int64_t> state) {}
 };
 
 using EnvFactory = std::function<std::unique_ptr<Env>()>;
@@ -95,6 +102,8 @@ class EnvPool final : public VecEnv {
   void set_trained_steps(int64_t steps_per_env) override {
     for (auto& env : envs_) env->set_trained_steps(steps_per_env);
   }
+  std::vector<int64_t> curriculum_state() const override;
+  void restore_curriculum_state(std::span<const int64_t> state) override;
   // The instance behind env i (viewers, profiling).
   const Env& env(int i) const { return *envs_[i]; }
 

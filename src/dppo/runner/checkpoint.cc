@@ -52,10 +52,17 @@ TrainConfig read_config(torch::serialize::InputArchive& archive,
 }
 
 TrainingState read_state(torch::serialize::InputArchive& archive) {
-  return {read_tensor(archive, "iteration").item<int64_t>(),
-          read_tensor(archive, "total_steps").item<int64_t>(),
-          read_tensor(archive, "elapsed_seconds").item<double>(),
-          read_tensor(archive, "learning_rate").item<double>()};
+  TrainingState state{read_tensor(archive, "iteration").item<int64_t>(),
+                      read_tensor(archive, "total_steps").item<int64_t>(),
+                      read_tensor(archive, "elapsed_seconds").item<double>(),
+                      read_tensor(archive, "learning_rate").item<double>(),
+                      {}};
+  torch::Tensor env_state;  // absent in checkpoints written before it existed
+  if (archive.try_read("env_state", env_state)) {
+    const auto* values = env_state.data_ptr<int64_t>();
+    state.env_state.assign(values, values + env_state.numel());
+  }
+  return state;
 }
 
 }  // namespace
@@ -77,6 +84,8 @@ void save_checkpoint(const std::filesystem::path& path, const TrainConfig& confi
   archive.write("total_steps", torch::tensor(state.total_steps));
   archive.write("elapsed_seconds", torch::tensor(state.elapsed_seconds, torch::kFloat64));
   archive.write("learning_rate", torch::tensor(state.learning_rate, torch::kFloat64));
+  archive.write("env_state",
+                torch::tensor(at::ArrayRef<int64_t>(state.env_state), torch::kLong).clone());
   // write beside, then rename over: readers see the old file or the new one, never half of one
   auto temporary = path;
   temporary += ".tmp";

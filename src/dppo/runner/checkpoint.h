@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "dppo/config/train_config.h"
 #include "dppo/nn/actor_critic.h"
@@ -18,6 +19,7 @@ struct TrainingState {
   int64_t total_steps = 0;
   double elapsed_seconds = 0;
   double learning_rate = 0;
+  std::vector<int64_t> env_state;  // the envs' curriculum (VecEnv::curriculum_state)
 };
 
 void save_checkpoint(const std::filesystem::path& path, const TrainConfig& config,

@@ -97,6 +97,7 @@ void Loop::record_timeouts(Rollout& r, int64_t t) {
 
 void Loop::save(const std::filesystem::path& path) {
   state_.learning_rate = ppo_.learning_rate();
+  state_.env_state = env_->curriculum_state();
   save_checkpoint(path, config_, policy_, ppo_.optimizer(), generator_, state_);
 }
 
@@ -109,6 +110,9 @@ TrainResult Loop::run() {
   }
   std::ofstream(options_.run_dir / "config.toml") << to_toml(config_);
   // a resumed run starts fresh episodes, seeded by where it resumes
+  if (options_.resume && !state_.env_state.empty()) {
+    env_->restore_curriculum_state(state_.env_state);
+  }
   env_->reset(mix_seed(config_.seed, state_.iteration));
   env_->set_trained_steps(state_.total_steps / env_->num_envs());
   Rollout rollout(config_.runner.steps_per_env, env_->num_envs(), policy_->shape());

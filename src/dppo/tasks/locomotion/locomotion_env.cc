@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 namespace dppo {
 
@@ -44,6 +45,14 @@ LocomotionEnv::LocomotionEnv(std::shared_ptr<const LocomotionWorld> world, int s
     column_ = slot % t.cols;
     level_ = (slot / t.cols) % (std::min(config_.terrain.max_init_level, t.rows - 1) + 1);
   }
+}
+
+void LocomotionEnv::restore_curriculum_state(std::span<const int64_t> state) {
+  const int rows = world_->terrain ? world_->terrain->rows : 1;
+  if (state.size() != 1 || state[0] < 0 || state[0] >= rows) {
+    throw std::invalid_argument("locomotion: saved terrain level does not fit the terrain");
+  }
+  level_ = static_cast<int>(state[0]);
 }
 
 void LocomotionEnv::reset(Rng& rng) {

@@ -56,6 +56,8 @@ class LocomotionEnv final : public Env {
   void observe(float* obs) const override;
   void episode_metrics(double* out) const override;
   void set_trained_steps(int64_t steps) override { lifetime_steps_ = steps; }
+  std::vector<int64_t> curriculum_state() const override { return {level_}; }
+  void restore_curriculum_state(std::span<const int64_t> state) override;
 
   // for viewers and tests
   const mjModel* model() const { return model_; }
