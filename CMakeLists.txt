@@ -16,6 +16,7 @@ find_package(Threads REQUIRED)
 find_package(ONNX REQUIRED)
 
 file(GLOB_RECURSE DPPO_SOURCES CONFIGURE_DEPENDS src/dppo/*.cc)
+list(FILTER DPPO_SOURCES EXCLUDE REGEX "src/dppo/viz/")
 # the robot model file is compiled into the library (no install paths to find at run time)
 set(DPPO_ROBOT_XML ${CMAKE_SOURCE_DIR}/src/dppo/tasks/locomotion/anymal_c.xml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DPPO_ROBOT_XML})
@@ -29,10 +30,18 @@ target_compile_options(dppo PUBLIC -Wall -Wextra -Wno-unused-parameter)
 # LibTorch headers cost ~15 s per file; one precompiled header serves the library, app and tests.
 target_precompile_headers(dppo PRIVATE <torch/torch.h>)
 
+# the viewer and recorder: OpenGL (GLFW windows, EGL without a display) kept out of the core
+find_package(glfw3 REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS EGL)
+file(GLOB DPPO_VIZ_SOURCES CONFIGURE_DEPENDS src/dppo/viz/*.cc)
+add_library(dppo_viz STATIC ${DPPO_VIZ_SOURCES})
+target_link_libraries(dppo_viz PUBLIC dppo glfw OpenGL::EGL)
+target_precompile_headers(dppo_viz REUSE_FROM dppo)
+
 file(GLOB DPPO_APP_SOURCES CONFIGURE_DEPENDS apps/*.cc)
 add_executable(dppo_cli ${DPPO_APP_SOURCES})
 set_target_properties(dppo_cli PROPERTIES OUTPUT_NAME dppo)
-target_link_libraries(dppo_cli PRIVATE dppo CLI11::CLI11)
+target_link_libraries(dppo_cli PRIVATE dppo_viz CLI11::CLI11)
 target_precompile_headers(dppo_cli REUSE_FROM dppo)
 
 include(CTest)

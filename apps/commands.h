@@ -35,6 +35,8 @@ void add_train_command(CLI::App& app, const std::atomic<bool>& stop_requested);
 void add_eval_command(CLI::App& app);
 void add_config_command(CLI::App& app);
 void add_export_command(CLI::App& app);
+void add_play_command(CLI::App& app);
+void add_record_command(CLI::App& app);
 
 // Runs body, turning exceptions into one "error: ..." line and exit code 1.
 int report_errors(const std::function<int()>& body);

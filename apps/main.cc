@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   dppo::cli::add_eval_command(app);
   dppo::cli::add_config_command(app);
   dppo::cli::add_export_command(app);
+  dppo::cli::add_play_command(app);
+  dppo::cli::add_record_command(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

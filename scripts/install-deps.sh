@@ -9,6 +9,9 @@ packages=(
   libonnx-dev libprotobuf-dev         # ONNX export and its checker
   python3-torch                       # the export tests load TorchScript in Python too
   libgtest-dev libbenchmark-dev       # tests and benchmarks
+  libglfw3-dev libegl-dev libgl-dev   # dppo play (window) and dppo record (no display)
+  libegl-mesa0 libgl1-mesa-dri        # software OpenGL where there is no GPU
+  ffmpeg xvfb xauth                   # record's video encoder; a virtual display for tests
 )
 sudo_cmd=""
 [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"

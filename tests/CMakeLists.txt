@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 file(GLOB DPPO_TEST_SOURCES CONFIGURE_DEPENDS *_test.cc)
 add_executable(dppo_tests ${DPPO_TEST_SOURCES} test_main.cc)
-target_link_libraries(dppo_tests PRIVATE dppo GTest::gtest)
+target_link_libraries(dppo_tests PRIVATE dppo_viz GTest::gtest)
 target_precompile_headers(dppo_tests REUSE_FROM dppo)
 target_compile_definitions(dppo_tests PRIVATE DPPO_CLI="$<TARGET_FILE:dppo_cli>"
                                               DPPO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,31 +1,18 @@
 // End-to-end runs of the real `dppo` program: train, resume, interrupt, eval, bad input.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "cli_run.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code;
-  std::string output;
-};
-
-Result run(const std::string& args) {
-  const std::string command = std::string(DPPO_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (fgets(buffer.data(), buffer.size(), pipe)) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using Result = dppo::testing::CliResult;
+Result run(const std::string& args) { return dppo::testing::run_cli(args); }
 
 fs::path fresh_dir(const std::string& name) {
   const auto dir = fs::temp_directory_path() / ("dppo_cli_" + name);
@@ -170,7 +157,7 @@ TEST(Cli, BadInputGivesClearErrors) {
 }
 
 TEST(Cli, HelpExplainsEveryCommand) {
-  for (const char* command : {"train", "eval", "config", "export"}) {
+  for (const char* command : {"train", "eval", "config", "export", "play", "record"}) {
     const auto r = run(std::string(command) + " --help");
     EXPECT_EQ(r.exit_code, 0);
     EXPECT_NE(r.output.find("--"), std::string::npos) << command;

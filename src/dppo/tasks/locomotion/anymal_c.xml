@@ -23,11 +23,12 @@
   <asset>
     <!-- terrain assets -->
     <texture name="grid" type="2d" builtin="checker" rgb1="0.25 0.3 0.35" rgb2="0.35 0.4 0.45" width="512" height="512"/>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.55 0.7 0.85" rgb2="0.1 0.12 0.15" width="16" height="128"/>
     <material name="grid" texture="grid" texrepeat="8 8" texuniform="true"/>
   </asset>
   <worldbody>
     <light directional="true" pos="0 0 5" dir="0 0 -1"/>
-    <geom name="floor" type="plane" size="0 0 0.05" contype="1" conaffinity="0" friction="1 0.005 0.0001" material="grid"/>
+    <geom name="floor" type="plane" size="0 0 0.05" contype="1" conaffinity="0" friction="1 0.005 0.0001" material="grid" rgba="1 1 1 1"/>
     <body name="base" pos="0 0 0.6">
       <freejoint name="root"/>
       <inertial pos="0 0 0" mass="27" diaginertia="0.23 0.9 0.95"/>

@@ -36,7 +36,7 @@ LocomotionEnv::LocomotionEnv(std::shared_ptr<const LocomotionWorld> world, int s
       model_(world_->models[0].get()),
       data_(mj_makeData(model_)),
       actuator_(make_actuator(config_.control)),
-      obs_(locomotion_num_obs(world_->terrain.has_value())),
+      obs_(locomotion_num_obs(world_->scanned_field() != nullptr)),
       term_sums_(world_->terms.size()),
       term_values_(world_->terms.size()) {
   if (world_->terrain) {
@@ -73,7 +73,7 @@ void LocomotionEnv::reset(Rng& rng) {
   lin_vel_error_sum_ = ang_vel_error_sum_ = 0;
   std::fill(term_sums_.begin(), term_sums_.end(), 0.0);
   for (int j = 0; j < kNumJoints; ++j) last_dof_vel_[j] = data_->qvel[6 + j];
-  write_observation(observation_input(), world_->field(), config_.noise,
+  write_observation(observation_input(), world_->scanned_field(), config_.noise,
                     world_->randomize ? &rng : nullptr, obs_);
 }
 
@@ -92,8 +92,14 @@ void LocomotionEnv::spawn(Rng& rng) {
     }
     origin_ = t.origin(level_, column_);
   }
-  const double offset = eval ? 0.0 : 1.0;
-  const double yaw = uniform(rng, -std::numbers::pi, std::numbers::pi);
+  double offset = eval ? 0.0 : 1.0;
+  double yaw = uniform(rng, -std::numbers::pi, std::numbers::pi);
+  if (spawn_pose_) {
+    const HeightField* field = world_->field();
+    origin_ = {spawn_pose_->x, spawn_pose_->y,
+               field ? field->height_at(spawn_pose_->x, spawn_pose_->y) : 0.0};
+    offset = 0, yaw = spawn_pose_->yaw;
+  }
   mjtNum* q = data_->qpos;
   q[0] = origin_[0] + uniform(rng, -offset, offset);
   q[1] = origin_[1] + uniform(rng, -offset, offset);
@@ -323,7 +329,7 @@ Env::StepResult LocomotionEnv::step(const float* action, Rng& rng) {
   result.timed_out = steps_ >= world_->max_steps || outside_terrain();
   if (!unstable_) {
     const auto observe_start = std::chrono::steady_clock::now();
-    write_observation(observation_input(), world_->field(), config_.noise,
+    write_observation(observation_input(), world_->scanned_field(), config_.noise,
                       world_->randomize ? &rng : nullptr, obs_);
     profile_.observation_s += seconds_since(observe_start);
   }

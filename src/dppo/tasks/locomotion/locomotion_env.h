@@ -30,13 +30,26 @@ struct LocomotionWorld {
   double policy_dt = 0.02;
   int max_steps = 1000;
 
+  bool height_scan = true;  // false: a blind (flat-trained) policy walks on the terrain
   const HeightField* field() const { return terrain ? &terrain->field : nullptr; }
+  const HeightField* scanned_field() const { return height_scan ? field() : nullptr; }
 };
 
 std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& config,
                                                              const TaskOptions& options,
                                                              bool rough);
+// The same on a given terrain (a viewer's scene), or on a plane where terrain is empty; without
+// height_scan the observations are the flat variant's even on a terrain.
+std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& config,
+                                                             const TaskOptions& options,
+                                                             std::optional<Terrain> terrain,
+                                                             bool height_scan);
 EnvSpec locomotion_spec(const LocomotionWorld& world);
+
+// Where a viewer places a robot at every reset, instead of the task's spawn points.
+struct SpawnPose {
+  double x = 0, y = 0, yaw = 0;  // m, m, rad; the base starts 0.6 m above the terrain there
+};
 
 // Wall time spent in the parts of step(), accumulated over the env's life.
 struct StepProfile {
@@ -65,6 +78,7 @@ class LocomotionEnv final : public Env {
   mjData* data() { return data_.get(); }  // e.g. to move the robot in a viewer
   void set_command(double vx, double vy, double yaw_rate);
   void set_beta(double beta) { beta_ = beta; }
+  void set_spawn(std::optional<SpawnPose> pose) { spawn_pose_ = pose; }
   double beta() const { return beta_; }
   int terrain_level() const { return level_; }
   const StepProfile& profile() const { return profile_; }
@@ -97,6 +111,7 @@ class LocomotionEnv final : public Env {
   double beta_ = 0;
   int level_ = 0, column_ = 0;
   std::array<double, 3> origin_{};
+  std::optional<SpawnPose> spawn_pose_;
   int steps_ = 0;
   int64_t lifetime_steps_ = 0;  // drives the penalty curriculum
   bool started_ = false;

@@ -28,11 +28,23 @@ void add_randomized_models(LocomotionWorld& world, uint64_t seed) {
 std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& config,
                                                              const TaskOptions& options,
                                                              bool rough) {
+  return make_locomotion_world(
+      config, options,
+      rough ? std::optional(generate_terrain(config.locomotion.terrain, config.seed))
+            : std::nullopt,
+      rough);
+}
+
+std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& config,
+                                                             const TaskOptions& options,
+                                                             std::optional<Terrain> terrain,
+                                                             bool height_scan) {
   auto world = std::make_shared<LocomotionWorld>();
   world->config = config.locomotion;
   world->options = options;
   world->beta_range = beta_range(config);
-  if (rough) world->terrain = generate_terrain(config.locomotion.terrain, config.seed);
+  world->terrain = std::move(terrain);
+  world->height_scan = height_scan;
   world->models.push_back(
       build_scene(world->field() ? &*world->terrain : nullptr, config.locomotion.control));
   world->index = index_robot(world->models[0].get());
@@ -49,7 +61,7 @@ std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& 
 
 EnvSpec locomotion_spec(const LocomotionWorld& world) {
   EnvSpec spec;
-  spec.num_obs = locomotion_num_obs(world.terrain.has_value());
+  spec.num_obs = locomotion_num_obs(world.scanned_field() != nullptr);
   spec.num_actions = kNumJoints;
   spec.beta_column = spec.num_obs - 1;
   spec.episode_metrics = {"terrain_level", "lin_vel_error", "ang_vel_error", "base_contact",

@@ -42,7 +42,8 @@ std::string scene_xml(const Terrain* terrain, const ControlConfig& control) {
         << half_x << " " << half_y << " " << elevation << " 1\"/>\n    <!-- terrain assets -->";
   geom << "<geom name=\"floor\" type=\"hfield\" hfield=\"terrain\" pos=\"" << f.x0 + half_x << " "
        << f.y0 + half_y << " " << f.min_height()
-       << "\" contype=\"1\" conaffinity=\"0\" friction=\"1 0.005 0.0001\" material=\"grid\"/>";
+       << "\" contype=\"1\" conaffinity=\"0\" friction=\"1 0.005 0.0001\" material=\"grid\" "
+          "rgba=\"1 1 1 1\"/>";
   replace_once(xml, "<!-- terrain assets -->", asset.str());
   const auto floor = xml.find("<geom name=\"floor\"");
   xml.replace(floor, xml.find("/>", floor) + 2 - floor, geom.str());

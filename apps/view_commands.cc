@@ -1,0 +1,102 @@
+// `dppo play` and `dppo record`: a trained locomotion policy on a scene, live or to a video.
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "dppo/viz/recorder.h"
+#include "dppo/viz/scenes.h"
+#include "dppo/viz/teleop.h"
+#include "dppo/viz/viewer.h"
+
+namespace dppo::cli {
+
+namespace {
+
+struct ViewArgs {
+  CheckpointOptions source;
+  viz::ViewOptions view;
+  bool no_overlay = false;
+
+  viz::ViewOptions resolve() const {
+    viz::ViewOptions v = view;
+    v.session.checkpoint = source.path();
+    v.overlay = !no_overlay;
+    return v;
+  }
+};
+
+void add_view_options(CLI::App& command, ViewArgs& args) {
+  args.source.add_to(command);
+  auto& v = args.view;
+  command.add_option("--scene", v.session.scene, "scene: " + viz::scene_help())
+      ->capture_default_str();
+  command
+      .add_option("--betas", v.betas,
+                  "comma-separated betas, one robot each, side by side (default: one robot at "
+                  "the metric's neutral beta)")
+      ->delimiter(',');
+  command.add_option("--spacing", v.session.spacing, "m between robots")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command.add_option("--width", v.width, "image width in pixels")
+      ->check(CLI::Range(16, 7680))
+      ->capture_default_str();
+  command.add_option("--height", v.height, "image height in pixels")
+      ->check(CLI::Range(16, 4320))
+      ->capture_default_str();
+  command.add_flag("--no-overlay", args.no_overlay, "hide the text and value-distribution overlay");
+  command.add_option("--seed", v.session.seed, "seed of the scene's random terrain");
+}
+
+}  // namespace
+
+void add_play_command(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "play",
+      "Watch and drive a trained locomotion policy in a window: velocity command and beta change "
+      "live, several robots with different betas side by side.\nKeys: " +
+          viz::key_help());
+  auto args = std::make_shared<ViewArgs>();
+  auto quit_after = std::make_shared<double>(0.0);
+  add_view_options(*command, *args);
+  command->add_option("--quit-after", *quit_after,
+                      "close after this many simulated seconds (0: when the window closes)");
+  command->callback([args, quit_after] {
+    const int rc = report_errors([&] {
+      viz::run_viewer({args->resolve(), *quit_after});
+      return 0;
+    });
+    if (rc) throw CLI::RuntimeError(rc);
+  });
+}
+
+void add_record_command(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "record",
+      "Render a trained locomotion policy without a display to an MP4 (ffmpeg) or a PNG "
+      "sequence, following a timeline file of commands and beta changes (see README).");
+  auto args = std::make_shared<ViewArgs>();
+  auto record = std::make_shared<viz::RecordOptions>();
+  add_view_options(*command, *args);
+  command->add_option("--timeline", record->timeline, "timeline TOML file")
+      ->check(CLI::ExistingFile);
+  command->add_option("--duration", record->duration,
+                      "s to record without a timeline (robots stand at their betas, command 0)");
+  command->add_option("--out", record->out, "video file (.mp4) or directory ending in / for PNGs")
+      ->required();
+  command->add_option("--fps", record->fps, "frames per second")
+      ->check(CLI::Range(1, 120))
+      ->capture_default_str();
+  command->callback([args, record] {
+    const int rc = report_errors([&] {
+      viz::RecordOptions options = *record;
+      options.view = args->resolve();
+      const int frames = viz::record(options);
+      std::cout << "wrote " << frames << " frames to " << options.out << "\n";
+      return 0;
+    });
+    if (rc) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace dppo::cli

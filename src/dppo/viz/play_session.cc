@@ -1,0 +1,153 @@
+#include "dppo/viz/play_session.h"
+
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "dppo/eval/risk_sweep.h"
+#include "dppo/runner/checkpoint.h"
+
+namespace dppo::viz {
+
+struct PlaySession::Impl {
+  LoadedPolicy loaded;
+  PolicyInfo info;
+  PlayScene scene;
+  std::vector<SpawnPose> starts;
+  std::vector<std::unique_ptr<LocomotionEnv>> envs;
+  std::vector<int> falls, fallen_steps;  // fallen_steps > 0: lying since that many steps
+  int hold_steps = 100;
+  double time = 0;
+  Rng rng{1};
+};
+
+namespace {
+
+LoadedPolicy load_checked(const std::string& path) {
+  LoadedPolicy loaded;
+  try {
+    loaded = load_policy(path);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": not a readable dppo checkpoint (" + e.what() + ")");
+  }
+  const std::string& task = loaded.config.task;
+  if (task != "locomotion_flat" && task != "locomotion_rough") {
+    throw std::runtime_error(path + ": task '" + task +
+                             "' has no robot to show (play and record show locomotion_flat and "
+                             "locomotion_rough policies)");
+  }
+  return loaded;
+}
+
+}  // namespace
+
+PlaySession::PlaySession(const SessionOptions& options) : impl_(std::make_unique<Impl>()) {
+  auto& s = *impl_;
+  s.loaded = load_checked(options.checkpoint);
+  TrainConfig config = s.loaded.config;
+  const bool scanning = config.task == "locomotion_rough";
+  s.scene = make_play_scene(options.scene, config.locomotion.terrain, options.seed);
+  // a policy that reads the height scan needs a height field even on flat ground
+  if (scanning && !s.scene.terrain) {
+    s.scene = make_play_scene("flat:0", config.locomotion.terrain, options.seed);
+    s.scene.name = options.scene;
+  }
+  config.locomotion.eval_randomize = false;
+  config.locomotion.episode_length = 1e6;  // the operator decides when an episode ends
+  TaskOptions task;
+  task.evaluation = true;
+  task.beta = neutral_beta(risk_metric(config));
+  auto world = make_locomotion_world(config, task, s.scene.terrain, scanning);
+  s.starts = side_by_side(s.scene.start, options.robots, options.spacing);
+  for (int r = 0; r < options.robots; ++r) {
+    s.envs.push_back(std::make_unique<LocomotionEnv>(world, r));
+    s.envs.back()->set_spawn(s.starts[r]);
+  }
+  s.falls.assign(options.robots, 0);
+  s.fallen_steps.assign(options.robots, 0);
+  s.hold_steps = std::max(1, static_cast<int>(options.fallen_hold / world->policy_dt));
+  s.rng = Rng(options.seed);
+  s.info = {options.checkpoint,
+            config.task,
+            algorithm_name(config),
+            s.loaded.state.iteration,
+            risk_metric(config),
+            beta_range(config),
+            static_cast<int>(s.loaded.policy->shape().critic_outputs)};
+  s.loaded.policy->eval();
+  reset();
+}
+
+PlaySession::~PlaySession() = default;
+
+const PolicyInfo& PlaySession::info() const { return impl_->info; }
+const PlayScene& PlaySession::scene() const { return impl_->scene; }
+int PlaySession::robots() const { return static_cast<int>(impl_->envs.size()); }
+const mjModel* PlaySession::model() const { return impl_->envs[0]->model(); }
+const mjData* PlaySession::data(int robot) const { return impl_->envs.at(robot)->data(); }
+mjData* PlaySession::data(int robot) { return impl_->envs.at(robot)->data(); }
+double PlaySession::time() const { return impl_->time; }
+int PlaySession::falls(int robot) const { return impl_->falls.at(robot); }
+bool PlaySession::fallen(int robot) const { return impl_->fallen_steps.at(robot) > 0; }
+double PlaySession::policy_dt() const {
+  const auto& control = impl_->loaded.config.locomotion.control;
+  return control.sim_dt * control.decimation;
+}
+
+void PlaySession::reset() {
+  for (auto& env : impl_->envs) env->reset(impl_->rng);
+  std::fill(impl_->fallen_steps.begin(), impl_->fallen_steps.end(), 0);
+  impl_->time = 0;
+}
+
+void PlaySession::step(const TeleopState& state) {
+  auto& s = *impl_;
+  torch::NoGradGuard no_grad;
+  const auto& shape = s.loaded.policy->shape();
+  const int n = robots();
+  auto obs = torch::empty({n, shape.num_obs});
+  for (int r = 0; r < n; ++r) {
+    s.envs[r]->set_command(state.vx, state.vy, state.yaw_rate);
+    if (r < static_cast<int>(state.betas.size())) s.envs[r]->set_beta(state.betas[r]);
+    // the env writes the new command into its observation at this step's end (20 ms later)
+    s.envs[r]->observe(obs[r].data_ptr<float>());
+  }
+  const auto actions = s.loaded.policy->action_mean(s.loaded.policy->normalize(obs)).contiguous();
+  for (int r = 0; r < n; ++r) {
+    auto& env = *s.envs[r];
+    const auto result = env.step(actions[r].data_ptr<float>(), s.rng);
+    int& lying = s.fallen_steps[r];
+    if (lying > 0 && ++lying > s.hold_steps) {
+      lying = 0;
+      env.reset(s.rng);
+    } else if (result.terminated && lying == 0) {
+      lying = 1, ++s.falls[r];
+    } else if (result.timed_out) {
+      env.reset(s.rng);  // left the scene
+    }
+  }
+  s.time += policy_dt();
+}
+
+ValueDistribution PlaySession::value_distribution(int robot, double beta) const {
+  auto& s = *impl_;
+  torch::NoGradGuard no_grad;
+  auto obs = torch::empty({1, s.loaded.policy->shape().num_obs});
+  s.envs.at(robot)->observe(obs.data_ptr<float>());
+  const auto values =
+      s.loaded.policy->critic_values(s.loaded.policy->normalize(obs)).to(torch::kDouble);
+  ValueDistribution d;
+  d.quantiles.assign(values.data_ptr<double>(), values.data_ptr<double>() + values.numel());
+  std::sort(d.quantiles.begin(), d.quantiles.end());
+  for (double q : d.quantiles) d.mean += q / d.quantiles.size();
+  d.risk_value =
+      d.quantiles.size() > 1 ? distorted_value(s.info.metric, beta, d.quantiles) : d.mean;
+  return d;
+}
+
+double risk_aversion(RiskMetric metric, double beta) {
+  return std::clamp(2.0 * (distort(metric, beta, 0.5) - 0.5), -1.0, 1.0);
+}
+
+}  // namespace dppo::viz

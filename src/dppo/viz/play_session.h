@@ -1,0 +1,71 @@
+// The robots a viewer or a recording shows: one locomotion env per robot on a play scene, side by
+// side, driven by a trained policy (deterministic action) under the operator's command and betas.
+// LibTorch stays inside the .cc file.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dppo/tasks/locomotion/locomotion_env.h"
+#include "dppo/viz/scenes.h"
+#include "dppo/viz/teleop.h"
+
+namespace dppo::viz {
+
+struct PolicyInfo {
+  std::string checkpoint, task, algorithm;
+  int64_t iteration = 0;
+  RiskMetric metric = RiskMetric::kNeutral;
+  BetaRange beta{0, 0};  // the range the policy was trained on
+  int critic_outputs = 1;
+};
+
+// The critic's value distribution for a robot's current state.
+struct ValueDistribution {
+  std::vector<double> quantiles;  // ascending; one value for an expected-value critic
+  double mean = 0;                // the risk-neutral value
+  double risk_value = 0;          // the metric at the robot's beta (what the policy optimises)
+};
+
+struct SessionOptions {
+  std::string checkpoint;
+  std::string scene = "flat";
+  int robots = 1;
+  double spacing = 1.5;      // m between robots
+  double fallen_hold = 2.0;  // s a fallen robot lies before it restarts
+  uint64_t seed = 1;
+};
+
+class PlaySession {
+ public:
+  // Throws std::runtime_error for an unreadable checkpoint or a task without a robot.
+  explicit PlaySession(const SessionOptions& options);
+  ~PlaySession();
+
+  const PolicyInfo& info() const;
+  const PlayScene& scene() const;
+  int robots() const;
+  const mjModel* model() const;  // the scene's model, shared by every robot
+  const mjData* data(int robot) const;
+  mjData* data(int robot);  // MuJoCo's visualiser takes non-const data
+  double time() const;      // simulated seconds since the last reset
+  int falls(int robot) const;
+  bool fallen(int robot) const;
+
+  void reset();  // every robot back to its start, fall counts kept
+  // One policy step (50 Hz by default) of every robot under state's command and betas.
+  void step(const TeleopState& state);
+  ValueDistribution value_distribution(int robot, double beta) const;
+  double policy_dt() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// How risk-averse beta is under a metric, in [-1, 1]: 2 (g_beta(0.5) - 0.5), > 0 averse,
+// < 0 seeking, 0 neutral; it colours the robots.
+double risk_aversion(RiskMetric metric, double beta);
+
+}  // namespace dppo::viz

@@ -1,0 +1,32 @@
+// Runs the real `dppo` program (and other commands) for end-to-end tests.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+namespace dppo::testing {
+
+struct CliResult {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+// A shell command's exit code and output.
+inline CliResult run_shell(const std::string& command) {
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer;
+  while (fgets(buffer.data(), buffer.size(), pipe)) output += buffer.data();
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+// `prefix` goes before the program (e.g. "env -u DISPLAY" or "xvfb-run -a").
+inline CliResult run_cli(const std::string& args, const std::string& prefix = "") {
+  return run_shell(prefix + " " + std::string(DPPO_CLI) + " " + args);
+}
+
+}  // namespace dppo::testing
