@@ -10,3 +10,8 @@ target_include_directories(runtime_bench PRIVATE ${CMAKE_SOURCE_DIR}/src)
 add_executable(locomotion_bench locomotion_bench.cc)
 target_link_libraries(locomotion_bench PRIVATE dppo)
 target_precompile_headers(locomotion_bench REUSE_FROM dppo)
+
+# stairs as one height field (the task's choice) or as boxes
+add_executable(terrain_geometry_bench terrain_geometry_bench.cc)
+target_link_libraries(terrain_geometry_bench PRIVATE dppo)
+target_precompile_headers(terrain_geometry_bench REUSE_FROM dppo)
