@@ -37,6 +37,7 @@ void add_config_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 void add_play_command(CLI::App& app);
 void add_record_command(CLI::App& app);
+void add_step_up_command(CLI::App& app);
 
 // Runs body, turning exceptions into one "error: ..." line and exit code 1.
 int report_errors(const std::function<int()>& body);

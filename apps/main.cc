@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   dppo::cli::add_export_command(app);
   dppo::cli::add_play_command(app);
   dppo::cli::add_record_command(app);
+  dppo::cli::add_step_up_command(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

@@ -14,6 +14,7 @@
 #include "dppo/viz/headless_gl.h"
 #include "dppo/viz/renderer.h"
 #include "dppo/viz/scenes.h"
+#include "dppo/viz/step_up.h"
 #include "dppo/viz/teleop.h"
 #include "dppo/viz/timeline.h"
 
@@ -298,6 +299,26 @@ TEST(Play, OpensAWindowOrSaysThereIsNoDisplay) {
   }
   r = run_cli(args + " --betas=-1,0,1 --scene course", "xvfb-run -a -s '-screen 0 1280x1024x24'");
   EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST(StepUp, EveryTrialHasOneOutcome) {
+  StepUpOptions options;
+  options.checkpoint = flat_checkpoint();
+  options.heights = {0.41};
+  options.betas = {-1.0, 1.0};
+  options.trials = 4;
+  options.duration = 1.0;
+  const auto rows = step_up_experiment(options);
+  ASSERT_EQ(rows.size(), 2u);
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.trials, 4);
+    EXPECT_NEAR(r.refusal + r.failure + r.success, 1.0, 1e-12);
+    EXPECT_EQ(r.success, 0.0);  // an untrained policy does not get up a 41 cm step in 1 s
+    EXPECT_LE(r.fell, r.failure + 1e-12);
+  }
+  const std::string json = step_up_json(rows);
+  EXPECT_NE(json.find("\"step_height\": 0.41, \"beta\": -1, \"trials\": 4"), std::string::npos)
+      << json;
 }
 
 }  // namespace

@@ -60,12 +60,18 @@ PlaySession::PlaySession(const SessionOptions& options) : impl_(std::make_unique
   task.beta = neutral_beta(risk_metric(config));
   auto world = make_locomotion_world(config, task, s.scene.terrain, scanning);
   s.starts = side_by_side(s.scene.start, options.robots, options.spacing);
-  for (int r = 0; r < options.robots; ++r) {
-    s.envs.push_back(std::make_unique<LocomotionEnv>(world, r));
+  if (!options.start_offsets.empty()) {
+    s.starts.clear();
+    for (const auto& o : options.start_offsets) {
+      s.starts.push_back({s.scene.start.x + o.x, s.scene.start.y + o.y, s.scene.start.yaw + o.yaw});
+    }
+  }
+  for (size_t r = 0; r < s.starts.size(); ++r) {
+    s.envs.push_back(std::make_unique<LocomotionEnv>(world, static_cast<int>(r)));
     s.envs.back()->set_spawn(s.starts[r]);
   }
-  s.falls.assign(options.robots, 0);
-  s.fallen_steps.assign(options.robots, 0);
+  s.falls.assign(s.starts.size(), 0);
+  s.fallen_steps.assign(s.starts.size(), 0);
   s.hold_steps = std::max(1, static_cast<int>(options.fallen_hold / world->policy_dt));
   s.rng = Rng(options.seed);
   s.info = {options.checkpoint,

@@ -35,6 +35,8 @@ struct SessionOptions {
   double spacing = 1.5;      // m between robots
   double fallen_hold = 2.0;  // s a fallen robot lies before it restarts
   uint64_t seed = 1;
+  // if set, one robot at each offset (x, y, yaw) from the scene's start, instead of side by side
+  std::vector<SpawnPose> start_offsets;
 };
 
 class PlaySession {

@@ -1,0 +1,35 @@
+// The paper's step-up experiment (Table IV) in simulation: robots commanded straight at a single
+// step of a given height, counted as refusals (never set a foot on top, did not fall), failures
+// (tried, i.e. a foot on top or a fall, without getting up) and successes (the base up on the
+// step), per step height and beta.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dppo/viz/play_session.h"
+
+namespace dppo::viz {
+
+struct StepUpOptions {
+  std::string checkpoint;
+  std::vector<double> heights = {0.27, 0.41};  // m
+  std::vector<double> betas;                   // empty: the metric's paper betas
+  int trials = 20;                             // robots per height and beta
+  double speed = 1.0;                          // m/s forward command
+  double duration = 6.0;                       // s per trial
+  uint64_t seed = 1;
+};
+
+struct StepUpRow {
+  double height = 0, beta = 0;
+  int trials = 0;
+  double refusal = 0, failure = 0, success = 0;  // shares of the trials, summing to 1
+  double fell = 0;  // share that fell before getting up (part of the failures)
+};
+
+std::vector<StepUpRow> step_up_experiment(const StepUpOptions& options);
+std::string format_step_up(const std::vector<StepUpRow>& rows);
+std::string step_up_json(const std::vector<StepUpRow>& rows);
+
+}  // namespace dppo::viz
