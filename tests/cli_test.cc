@@ -157,7 +157,7 @@ TEST(Cli, BadInputGivesClearErrors) {
 }
 
 TEST(Cli, HelpExplainsEveryCommand) {
-  for (const char* command : {"train", "eval", "config", "export", "play", "record"}) {
+  for (const char* command : {"train", "eval", "config", "export", "play", "record", "stepup"}) {
     const auto r = run(std::string(command) + " --help");
     EXPECT_EQ(r.exit_code, 0);
     EXPECT_NE(r.output.find("--"), std::string::npos) << command;
