@@ -2,10 +2,10 @@
 # Videos of a trained rough-terrain policy (no display needed): a seeking (beta -1.5, red) and an
 # averse (beta +1.5, magenta) robot side by side at the 27 and 41 cm steps and on the obstacle
 # course, and one robot on the course under an operator who switches beta.
-#   experiments/videos.sh [RUN_DIR] [OUT_DIR]    (defaults runs/rough1, runs/videos)
+#   experiments/videos.sh [RUN_DIR] [OUT_DIR]    (defaults runs/rough, runs/videos)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-run="${1:-runs/rough1}"
+run="${1:-runs/rough}"
 out="${2:-runs/videos}"
 mkdir -p "$out"
 pair=(--run "$run" --betas=-1.5,1.5)
