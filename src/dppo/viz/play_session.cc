@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <sstream>
 #include <stdexcept>
 
 #include "dppo/eval/risk_sweep.h"
@@ -74,13 +75,8 @@ PlaySession::PlaySession(const SessionOptions& options) : impl_(std::make_unique
   s.fallen_steps.assign(s.starts.size(), 0);
   s.hold_steps = std::max(1, static_cast<int>(options.fallen_hold / world->policy_dt));
   s.rng = Rng(options.seed);
-  s.info = {options.checkpoint,
-            config.task,
-            algorithm_name(config),
-            s.loaded.state.iteration,
-            risk_metric(config),
-            beta_range(config),
-            static_cast<int>(s.loaded.policy->shape().critic_outputs)};
+  s.info = {options.checkpoint,       config.task,         algorithm_name(config),
+            s.loaded.state.iteration, risk_metric(config), beta_range(config)};
   s.loaded.policy->eval();
   reset();
 }
@@ -150,6 +146,23 @@ ValueDistribution PlaySession::value_distribution(int robot, double beta) const 
   d.risk_value =
       d.quantiles.size() > 1 ? distorted_value(s.info.metric, beta, d.quantiles) : d.mean;
   return d;
+}
+
+TeleopState initial_state(const ViewOptions& options, const PolicyInfo& info) {
+  TeleopState state;
+  state.overlay = options.overlay;
+  state.betas = options.betas;
+  if (state.betas.empty()) state.betas = {neutral_beta(info.metric)};
+  for (double b : state.betas) {
+    if (b < info.beta.min || b > info.beta.max) {
+      std::ostringstream message;
+      message << "--betas: " << b << " is outside the range the policy was trained on ["
+              << info.beta.min << ", " << info.beta.max << "] (" << sign_convention(info.metric)
+              << ")";
+      throw std::invalid_argument(message.str());
+    }
+  }
+  return state;
 }
 
 double risk_aversion(RiskMetric metric, double beta) {

@@ -18,7 +18,6 @@ struct PolicyInfo {
   int64_t iteration = 0;
   RiskMetric metric = RiskMetric::kNeutral;
   BetaRange beta{0, 0};  // the range the policy was trained on
-  int critic_outputs = 1;
 };
 
 // The critic's value distribution for a robot's current state.
@@ -65,6 +64,21 @@ class PlaySession {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// What a viewer or a recording shows.
+struct ViewOptions {
+  SessionOptions session;
+  std::vector<double> betas;  // one robot per beta; empty: one robot at the neutral beta
+  int width = 1280, height = 720;
+  bool overlay = true;
+};
+
+// The initial teleoperation state of a view: the betas (checked against the policy's range).
+TeleopState initial_state(const ViewOptions& options, const PolicyInfo& info);
+// Robots a view shows.
+inline int view_robots(const ViewOptions& options) {
+  return options.betas.empty() ? 1 : static_cast<int>(options.betas.size());
+}
 
 // How risk-averse beta is under a metric, in [-1, 1]: 2 (g_beta(0.5) - 0.5), > 0 averse,
 // < 0 seeking, 0 neutral; it colours the robots.

@@ -1,8 +1,6 @@
 #include "dppo/viz/recorder.h"
 
 #include <cmath>
-#include <iostream>
-#include <sstream>
 #include <stdexcept>
 
 #include "dppo/viz/headless_gl.h"
@@ -11,23 +9,6 @@
 #include "dppo/viz/video_writer.h"
 
 namespace dppo::viz {
-
-TeleopState initial_state(const ViewOptions& options, const PolicyInfo& info) {
-  TeleopState state;
-  state.overlay = options.overlay;
-  state.betas = options.betas;
-  if (state.betas.empty()) state.betas = {neutral_beta(info.metric)};
-  for (double b : state.betas) {
-    if (b < info.beta.min || b > info.beta.max) {
-      std::ostringstream message;
-      message << "--betas: " << b << " is outside the range the policy was trained on ["
-              << info.beta.min << ", " << info.beta.max << "] (" << sign_convention(info.metric)
-              << ")";
-      throw std::invalid_argument(message.str());
-    }
-  }
-  return state;
-}
 
 int record(const RecordOptions& options) {
   if (options.timeline.empty() && !(options.duration > 0)) {

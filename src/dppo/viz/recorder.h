@@ -9,20 +9,6 @@
 
 namespace dppo::viz {
 
-struct ViewOptions {
-  SessionOptions session;
-  std::vector<double> betas;  // one robot per beta; empty: one robot at the neutral beta
-  int width = 1280, height = 720;
-  bool overlay = true;
-};
-
-// The initial teleoperation state of a view: the betas (checked against the policy's range).
-TeleopState initial_state(const ViewOptions& options, const PolicyInfo& info);
-// Robots a view shows.
-inline int view_robots(const ViewOptions& options) {
-  return options.betas.empty() ? 1 : static_cast<int>(options.betas.size());
-}
-
 struct RecordOptions {
   ViewOptions view;
   std::string timeline;  // file; empty: stand still at the initial betas for `duration`
