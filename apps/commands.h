@@ -39,7 +39,8 @@ void add_play_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 void add_step_up_command(CLI::App& app);
 
-// Runs body, turning exceptions into one "error: ..." line and exit code 1.
-int report_errors(const std::function<int()>& body);
+// A command's callback: runs body; an exception becomes one "error: ..." line and exit code 1,
+// a nonzero result that exit code (both through CLI::RuntimeError).
+void run_command(const std::function<int()>& body);
 
 }  // namespace dppo::cli

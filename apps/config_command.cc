@@ -11,11 +11,10 @@ void add_config_command(CLI::App& app) {
   auto options = std::make_shared<ConfigOptions>();
   options->add_to(*command);
   command->callback([options] {
-    const int rc = report_errors([&] {
+    run_command([&] {
       std::cout << to_toml(options->resolve());
       return 0;
     });
-    if (rc) throw CLI::RuntimeError(rc);
   });
 }
 

@@ -45,13 +45,15 @@ std::string CheckpointOptions::path() const {
   return checkpoint.empty() ? run + "/latest.pt" : checkpoint;
 }
 
-int report_errors(const std::function<int()>& body) {
+void run_command(const std::function<int()>& body) {
+  int rc = 0;
   try {
-    return body();
+    rc = body();
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return 1;
+    rc = 1;
   }
+  if (rc) throw CLI::RuntimeError(rc);
 }
 
 }  // namespace dppo::cli

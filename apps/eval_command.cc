@@ -67,10 +67,7 @@ void add_eval_command(CLI::App& app) {
       ->add_option("--set", args->overrides,
                    "override a key of the run's config for evaluation, e.g. a task parameter")
       ->take_all();
-  command->callback([args] {
-    const int rc = report_errors([&] { return run_eval(*args); });
-    if (rc) throw CLI::RuntimeError(rc);
-  });
+  command->callback([args] { run_command([&] { return run_eval(*args); }); });
 }
 
 }  // namespace dppo::cli

@@ -51,10 +51,7 @@ void add_export_command(CLI::App& app) {
   command->add_flag("--with-critic", args->with_critic,
                     "also export the critic's quantiles (TorchScript method `quantiles`, ONNX "
                     "output `quantiles`)");
-  command->callback([args] {
-    const int rc = report_errors([&] { return run_export(*args); });
-    if (rc) throw CLI::RuntimeError(rc);
-  });
+  command->callback([args] { run_command([&] { return run_export(*args); }); });
 }
 
 }  // namespace dppo::cli

@@ -68,10 +68,8 @@ void add_train_command(CLI::App& app, const std::atomic<bool>& stop_requested) {
   command->add_option("--eval-episodes", args->eval_episodes,
                       "after training, print the risk-sweep table over this many episodes "
                       "per beta and write it to DIR/risk_table.json (0 = skip)");
-  command->callback([args, &stop_requested] {
-    const int rc = report_errors([&] { return run_train(*args, stop_requested); });
-    if (rc) throw CLI::RuntimeError(rc);
-  });
+  command->callback(
+      [args, &stop_requested] { run_command([&] { return run_train(*args, stop_requested); }); });
 }
 
 }  // namespace dppo::cli

@@ -64,11 +64,10 @@ void add_play_command(CLI::App& app) {
   command->add_option("--quit-after", *quit_after,
                       "close after this many simulated seconds (0: when the window closes)");
   command->callback([args, quit_after] {
-    const int rc = report_errors([&] {
+    run_command([&] {
       viz::run_viewer({args->resolve(), *quit_after});
       return 0;
     });
-    if (rc) throw CLI::RuntimeError(rc);
   });
 }
 
@@ -90,14 +89,13 @@ void add_record_command(CLI::App& app) {
       ->check(CLI::Range(1, 120))
       ->capture_default_str();
   command->callback([args, record] {
-    const int rc = report_errors([&] {
+    run_command([&] {
       viz::RecordOptions options = *record;
       options.view = args->resolve();
       const int frames = viz::record(options);
       std::cout << "wrote " << frames << " frames to " << options.out << "\n";
       return 0;
     });
-    if (rc) throw CLI::RuntimeError(rc);
   });
 }
 
@@ -127,7 +125,7 @@ void add_step_up_command(CLI::App& app) {
   command->add_option("--seed", options->seed, "seed of the start positions");
   command->add_option("--out", *out, "also write the table as JSON to this file");
   command->callback([source, options, out] {
-    const int rc = report_errors([&] {
+    run_command([&] {
       viz::StepUpOptions o = *options;
       o.checkpoint = source->path();
       const auto rows = viz::step_up_experiment(o);
@@ -137,7 +135,6 @@ void add_step_up_command(CLI::App& app) {
       }
       return 0;
     });
-    if (rc) throw CLI::RuntimeError(rc);
   });
 }
 
