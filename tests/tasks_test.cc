@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "dppo/tasks/registry.h"
 #include "dppo/tasks/risky_bridge/risky_bridge.h"
@@ -106,6 +107,41 @@ TEST_F(RiskyBridgeTest, GustsPushEdgeWalkersIntoThePitButNotDistantOnes) {
   config.gust_push = 0.1;
   const Walk far = walk_straight(config, 1.9, rng);
   EXPECT_EQ(far.metrics[1], 0);
+}
+
+// The gust of an episode's n-th step does not depend on the route taken: a walker that waits at
+// the start for 4 steps meets, at every step it shares with a walker that set off at once beside
+// the pit, the same gust (both or none, the same push).
+TEST_F(RiskyBridgeTest, GustsDependOnTheStepNotOnTheRoute) {
+  config.gust_probability = 0.5;
+  config.gust_push = 0.1;  // never reaches the pit from y = 1.5
+  config.start_y = 1.5;
+  config.start_noise = 0;
+  const auto gusts = [&](int wait) {
+    Rng same_seed{7};
+    RiskyBridgeEnv env(config, {-1.5, 1.5}, {true, 0.0});
+    env.reset(same_seed);
+    const float still[2] = {0, 0}, forward[2] = {1, 0};
+    std::vector<double> push(40, -1.0);  // per step: the push beside the pit, -1 elsewhere
+    float before[3], after[3];
+    for (int step = 0; step < 40; ++step) {
+      env.observe(before);
+      if (env.step(step < wait ? still : forward, same_seed).terminated) break;
+      env.observe(after);
+      if (env.beside_pit()) push[step] = before[1] - after[1];
+    }
+    return push;
+  };
+  const auto at_once = gusts(0), waited = gusts(4);
+  int shared = 0, pushed = 0;
+  for (int step = 0; step < 40; ++step) {
+    if (at_once[step] < 0 || waited[step] < 0) continue;
+    ++shared;
+    pushed += at_once[step] > 0;
+    EXPECT_NEAR(at_once[step], waited[step], 1e-6) << step;
+  }
+  EXPECT_GT(shared, 5);
+  EXPECT_GT(pushed, 1);
 }
 
 TEST_F(RiskyBridgeTest, ObservesTheFixedBeta) {

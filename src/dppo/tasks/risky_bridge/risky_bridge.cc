@@ -53,11 +53,15 @@ Env::StepResult RiskyBridgeEnv::step(const float* action, Rng& rng) {
   if (!beside_pit()) y_ = std::max(y_, 0.0);
   ++steps_;
 
-  // beside the pit a gust may push the walker toward it
+  // beside the pit a gust may push the walker toward it. Both numbers are drawn at every step, so
+  // the n-th step of an episode meets the same gust whatever the route: policies evaluated with the
+  // same seed differ by their behaviour, not by the gusts they happened to draw.
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const bool gust = unit(rng) < config_.gust_probability;
+  const double push = config_.gust_push * unit(rng);
   if (beside_pit() && y_ >= 0.0) {
     took_bridge_ |= on_bridge();
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    if (unit(rng) < config_.gust_probability) y_ -= config_.gust_push * unit(rng);
+    if (gust) y_ -= push;
   }
 
   StepResult result;
