@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Risk table of the risky_bridge testbed: DPPO-Wang (3 seeds), DPPO-CVaR and PPO, each trained
-# with one thread (two runs at a time on a 2-core machine), evaluated over 500 episodes per beta.
+# with one thread (two runs at a time on a 2-core machine), evaluated over 2000 episodes per beta.
 #   experiments/risky_bridge.sh [OUT_DIR]      (default runs/experiments/risky_bridge)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-out="${1:-runs/experiments/risky_bridge_v2}"
+out="${1:-runs/experiments/risky_bridge}"
 mkdir -p "$out"
 dppo=build/dppo
 
@@ -21,6 +21,6 @@ train ppo_seed1 risky_bridge_ppo 1
 cat "$out/times.txt"
 
 for run in wang_seed1 wang_seed2 wang_seed3 cvar_seed1 ppo_seed1; do
-  $dppo eval --run "$out/$run" --episodes 500 --out "$out/$run.json" | tail -n +2
+  $dppo eval --run "$out/$run" --episodes 2000 --out "$out/$run.json" | tail -n +2
 done
 python3 experiments/check_risk_table.py "$out"/wang_seed*.json "$out"/cvar_seed1.json
