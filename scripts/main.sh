@@ -3,7 +3,7 @@
 # prints its evaluation table (return, early terminations, velocity error per beta).
 #   scripts/main.sh [flat|rough|risky_bridge] [RUN_DIR]
 # flat (default): configs/locomotion_flat.toml, about 35 minutes on 2 cores;
-# rough: configs/locomotion_rough.toml, several hours; risky_bridge: the 5-minute risk testbed.
+# rough: configs/locomotion_rough.toml, several hours; risky_bridge: the 4-minute risk testbed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 variant="${1:-flat}"
