@@ -31,7 +31,7 @@ int run_eval(const EvalArgs& args) {
     loaded.config.env.num_threads = args.threads;
     torch::set_num_threads(args.threads);
   }
-  const RiskMetric metric = risk_metric(loaded.config);
+  const RiskMetric metric = loaded.config.risk.metric;
   const auto betas = args.betas.empty() ? default_sweep_betas(loaded.config) : args.betas;
   std::cout << path.string() << ": " << algorithm_name(loaded.config) << " on "
             << loaded.config.task << ", iteration " << loaded.state.iteration << "; "

@@ -30,8 +30,10 @@ int main(int argc, char** argv) {
   dppo::cli::add_eval_command(app);
   dppo::cli::add_config_command(app);
   dppo::cli::add_export_command(app);
+#ifdef DPPO_WITH_VIZ
   dppo::cli::add_play_command(app);
   dppo::cli::add_record_command(app);
+#endif
   dppo::cli::add_step_up_command(app);
   CLI11_PARSE(app, argc, argv);
   return 0;

@@ -34,7 +34,7 @@ int run_train(const TrainArgs& args, const std::atomic<bool>& stop_requested) {
   // a resumed run starts from its own saved config; --config / --set may extend it
   const TrainConfig config = args.config.resolve(args.resume ? (dir / "config.toml").string() : "");
   std::cout << "training " << config.task << " (" << algorithm_name(config) << ", "
-            << sign_convention(risk_metric(config)) << ") into " << args.out << "\n";
+            << sign_convention(config.risk.metric) << ") into " << args.out << "\n";
   const TrainResult result = train(config, {dir, args.resume, &stop_requested, true});
   if (result.interrupted) {
     std::cout << "interrupted: " << (dir / "latest.pt").string() << " holds iteration "

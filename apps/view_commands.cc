@@ -1,13 +1,13 @@
-// `dppo play` and `dppo record`: a trained locomotion policy on a scene, live or to a video.
+// `dppo play` and `dppo record`: a trained locomotion policy on a scene, live or to a video
+// (built with DPPO_WITH_VIZ).
 #include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "commands.h"
 #include "dppo/viz/recorder.h"
-#include "dppo/viz/scenes.h"
-#include "dppo/viz/step_up.h"
-#include "dppo/viz/teleop.h"
+#include "dppo/tasks/locomotion/scenes.h"
+#include "dppo/eval/teleop.h"
 #include "dppo/viz/viewer.h"
 
 namespace dppo::cli {
@@ -16,11 +16,11 @@ namespace {
 
 struct ViewArgs {
   CheckpointOptions source;
-  viz::ViewOptions view;
+  ViewOptions view;
   bool no_overlay = false;
 
-  viz::ViewOptions resolve() const {
-    viz::ViewOptions v = view;
+  ViewOptions resolve() const {
+    ViewOptions v = view;
     v.session.checkpoint = source.path();
     v.overlay = !no_overlay;
     return v;
@@ -30,7 +30,7 @@ struct ViewArgs {
 void add_view_options(CLI::App& command, ViewArgs& args) {
   args.source.add_to(command);
   auto& v = args.view;
-  command.add_option("--scene", v.session.scene, "scene: " + viz::scene_help())
+  command.add_option("--scene", v.session.scene, "scene: " + scene_help())
       ->capture_default_str();
   command
       .add_option("--betas", v.betas,
@@ -57,7 +57,7 @@ void add_play_command(CLI::App& app) {
       "play",
       "Watch and drive a trained locomotion policy in a window: velocity command and beta change "
       "live, several robots with different betas side by side.\nKeys: " +
-          viz::key_help());
+          key_help());
   auto args = std::make_shared<ViewArgs>();
   auto quit_after = std::make_shared<double>(0.0);
   add_view_options(*command, *args);
@@ -94,45 +94,6 @@ void add_record_command(CLI::App& app) {
       options.view = args->resolve();
       const int frames = viz::record(options);
       std::cout << "wrote " << frames << " frames to " << options.out << "\n";
-      return 0;
-    });
-  });
-}
-
-void add_step_up_command(CLI::App& app) {
-  auto* command = app.add_subcommand(
-      "stepup",
-      "The paper's step-up experiment in simulation: robots commanded at a single step, counted "
-      "as refusals, failures and successes per step height and beta (Table IV).");
-  auto source = std::make_shared<CheckpointOptions>();
-  auto options = std::make_shared<viz::StepUpOptions>();
-  auto out = std::make_shared<std::string>();
-  source->add_to(*command);
-  command->add_option("--heights", options->heights, "comma-separated step heights in m")
-      ->delimiter(',')
-      ->capture_default_str();
-  command
-      ->add_option("--betas", options->betas,
-                   "comma-separated betas (default: the metric's, e.g. wang -1.5,-0.5,0,0.5,1.5)")
-      ->delimiter(',');
-  command->add_option("--trials", options->trials, "robots per height and beta")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  command->add_option("--speed", options->speed, "m/s forward command")->capture_default_str();
-  command->add_option("--duration", options->duration, "s per trial")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  command->add_option("--seed", options->seed, "seed of the start positions");
-  command->add_option("--out", *out, "also write the table as JSON to this file");
-  command->callback([source, options, out] {
-    run_command([&] {
-      viz::StepUpOptions o = *options;
-      o.checkpoint = source->path();
-      const auto rows = viz::step_up_experiment(o);
-      std::cout << viz::format_step_up(rows);
-      if (!out->empty() && !(std::ofstream(*out) << viz::step_up_json(rows))) {
-        throw std::runtime_error(*out + ": cannot write");
-      }
       return 0;
     });
   });

@@ -19,8 +19,8 @@ constexpr int64_t kEnvs = 4096, kSteps = 24, kObs = 235, kActions = 12, kQuantil
 TrainConfig legged_gym_config(const std::string& critic, const std::string& loss) {
   TrainConfig c;
   c.policy.actor_hidden = c.policy.critic_hidden = {512, 256, 128};
-  c.critic.kind = critic;
-  c.critic.loss = loss;
+  c.critic.kind = kCriticKindNames.parse(critic);
+  c.critic.loss = kValueLossNames.parse(loss);
   c.critic.num_quantiles = kQuantiles;
   return c;
 }
@@ -44,22 +44,22 @@ Rollout random_rollout(const PolicyShape& shape) {
 
 void BM_Update(benchmark::State& state, const std::string& critic, const std::string& loss) {
   const TrainConfig config = legged_gym_config(critic, loss);
-  const PolicyShape shape = policy_shape(config, kObs, kActions, kObs - 1);
+  const PolicyShape shape = PolicyShape{kObs, kActions, kObs - 1, config.critic.outputs()};
   ActorCritic policy(shape, config.policy);
-  Ppo ppo(policy, config);
+  Ppo ppo(policy, config.ppo, config.critic, config.risk.metric, kEnvs, kSteps, 1);
   Rollout rollout = random_rollout(shape);
   auto generator = at::make_generator<at::CPUGeneratorImpl>(1);
   ppo.compute_targets(rollout, generator);
-  for (auto _ : state) ppo.update(rollout, generator);
+  for (auto _ : state) ppo.optimize(rollout, generator);
   state.counters["samples_per_s"] = benchmark::Counter(
       static_cast<double>(kEnvs * kSteps * config.ppo.epochs), benchmark::Counter::kIsRate);
 }
 
 void BM_ComputeTargets(benchmark::State& state, const std::string& critic) {
   const TrainConfig config = legged_gym_config(critic, "energy");
-  const PolicyShape shape = policy_shape(config, kObs, kActions, kObs - 1);
+  const PolicyShape shape = PolicyShape{kObs, kActions, kObs - 1, config.critic.outputs()};
   ActorCritic policy(shape, config.policy);
-  Ppo ppo(policy, config);
+  Ppo ppo(policy, config.ppo, config.critic, config.risk.metric, kEnvs, kSteps, 1);
   Rollout rollout = random_rollout(shape);
   auto generator = at::make_generator<at::CPUGeneratorImpl>(1);
   for (auto _ : state) ppo.compute_targets(rollout, generator);

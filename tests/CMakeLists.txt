@@ -1,10 +1,31 @@
 find_package(GTest REQUIRED)
 file(GLOB DPPO_TEST_SOURCES CONFIGURE_DEPENDS *_test.cc)
+if(NOT DPPO_WITH_VIZ)
+  list(FILTER DPPO_TEST_SOURCES EXCLUDE REGEX "viz_test.cc")
+endif()
 add_executable(dppo_tests ${DPPO_TEST_SOURCES} test_main.cc)
-target_link_libraries(dppo_tests PRIVATE dppo_viz GTest::gtest)
+target_link_libraries(dppo_tests PRIVATE dppo GTest::gtest)
+if(DPPO_WITH_VIZ)
+  target_link_libraries(dppo_tests PRIVATE dppo_viz)
+endif()
 target_precompile_headers(dppo_tests REUSE_FROM dppo)
 target_compile_definitions(dppo_tests PRIVATE DPPO_CLI="$<TARGET_FILE:dppo_cli>"
-                                              DPPO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+                                              DPPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                              DPPO_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(dppo_tests dppo_cli)
 include(GoogleTest)
 gtest_discover_tests(dppo_tests DISCOVERY_TIMEOUT 60)
+
+# dppo used from another CMake project: installed and found with find_package, and embedded with
+# add_subdirectory (configured only: building it would compile dppo a second time)
+add_test(NAME Embedding.FindPackageConsumerBuildsAndRuns
+         COMMAND ${CMAKE_COMMAND} -DDPPO_BINARY_DIR=${PROJECT_BINARY_DIR}
+                 -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_find_package
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/find_package_test.cmake)
+add_test(NAME Embedding.AddSubdirectoryConsumerConfigures
+         COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -B ${CMAKE_CURRENT_BINARY_DIR}/consumer_add_subdirectory
+                 -DDPPO_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DDPPO_WITH_VIZ=OFF)
+set_tests_properties(Embedding.FindPackageConsumerBuildsAndRuns
+                     Embedding.AddSubdirectoryConsumerConfigures PROPERTIES TIMEOUT 600)

@@ -1,11 +1,12 @@
 #include "dppo/runner/checkpoint.h"
 
-#include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include <filesystem>
 #include <fstream>
+
+#include "dppo/algo/ppo.h"
 
 namespace dppo {
 namespace {
@@ -21,16 +22,15 @@ TEST(Checkpoint, RoundTripGivesIdenticalActionsValuesAndState) {
   torch::manual_seed(0);
   TrainConfig config;
   config.critic.num_quantiles = 9;
-  const PolicyShape shape = policy_shape(config, 3, 2, 2);
+  const PolicyShape shape = PolicyShape{3, 2, 2, config.critic.outputs()};
   ActorCritic policy(shape, config.policy);
   policy->update_normalizer(torch::randn({64, 3}) * 3 + 1);
-  torch::optim::Adam adam(policy->parameters(), 1e-3);
-  // one optimiser step, so that Adam has state to save
-  policy->critic_values(torch::randn({4, 3})).sum().backward();
-  adam.step();
-  auto generator = at::make_generator<at::CPUGeneratorImpl>(42);
+  Ppo ppo(policy, config.ppo, config.critic, config.risk.metric, 1, 1, 42);
+  ppo.set_learning_rate(3e-4);
+  // one act, so that the generator has moved from its seed
+  ppo.act(torch::randn({1, 3}));
   const auto dir = temp_dir("roundtrip");
-  save_checkpoint(dir / "c.pt", config, policy, adam, generator, {17, 1000, 2.5, 3e-4, {3, 1, 4}});
+  save_checkpoint(dir / "c.pt", config, ppo, {17, 1000, 2.5, {3, 1, 4}});
   EXPECT_FALSE(std::filesystem::exists(dir / "c.pt.tmp"));
 
   auto loaded = load_policy(dir / "c.pt");
@@ -44,15 +44,18 @@ TEST(Checkpoint, RoundTripGivesIdenticalActionsValuesAndState) {
   EXPECT_EQ(loaded.state.total_steps, 1000);
   EXPECT_EQ(loaded.config.critic.num_quantiles, 9);
 
-  // restoring continues the random stream where it was saved
+  // restoring continues the random stream and the schedule where they were saved: the next
+  // sampled actions are the same
   ActorCritic other(shape, config.policy);
-  torch::optim::Adam other_adam(other->parameters(), 1e-3);
-  auto other_generator = at::make_generator<at::CPUGeneratorImpl>(7);
-  const auto state = restore_checkpoint(dir / "c.pt", other, other_adam, other_generator);
+  Ppo other_ppo(other, config.ppo, config.critic, config.risk.metric, 1, 1, 7);
+  const auto state = restore_checkpoint(dir / "c.pt", other_ppo);
   EXPECT_EQ(state.iteration, 17);
-  EXPECT_DOUBLE_EQ(state.learning_rate, 3e-4);
+  EXPECT_DOUBLE_EQ(other_ppo.learning_rate(), 3e-4);
   EXPECT_EQ(state.env_state, (std::vector<int64_t>{3, 1, 4}));
-  EXPECT_TRUE(torch::equal(torch::rand({4}, generator), torch::rand({4}, other_generator)));
+  Ppo saved_ppo(policy, config.ppo, config.critic, config.risk.metric, 1, 1, 42);
+  saved_ppo.act(torch::randn({1, 3}));  // the generator where it was saved
+  const auto raw = torch::randn({1, 3});
+  EXPECT_TRUE(torch::equal(saved_ppo.act(raw), other_ppo.act(raw)));
   EXPECT_TRUE(torch::equal(other->normalizer->mean(), policy->normalizer->mean()));
 }
 

@@ -26,7 +26,7 @@ TEST(Config, ReadsKeysIntoTheStructs) {
   EXPECT_EQ(c.seed, 7u);
   EXPECT_DOUBLE_EQ(c.ppo.learning_rate, 3e-4);
   EXPECT_EQ(c.ppo.epochs, 2);
-  EXPECT_EQ(c.critic.loss, "quantile_huber");
+  EXPECT_EQ(c.critic.loss, ValueLoss::kQuantileHuber);
   EXPECT_EQ(c.policy.actor_hidden, (std::vector<int>{32, 16}));
 }
 
@@ -72,7 +72,7 @@ TEST(Config, OverridesTakeTomlValuesAndBareWords) {
   apply_override(c, "risk.metric=cvar");
   apply_override(c, "critic.sr_lambda=0.95");
   apply_override(c, "risk.beta_range=[0.1, 0.9]");
-  EXPECT_EQ(c.risk.metric, "cvar");
+  EXPECT_EQ(c.risk.metric, RiskMetric::kCvar);
   EXPECT_DOUBLE_EQ(c.critic.sr_lambda, 0.95);
   EXPECT_EQ(c.risk.beta_range, (std::vector<double>{0.1, 0.9}));
   const auto e = error_of([&] { apply_override(c, "ppo.nope=1"); });
@@ -82,7 +82,7 @@ TEST(Config, OverridesTakeTomlValuesAndBareWords) {
 
 TEST(Config, BetaRangeIsCheckedAgainstTheMetric) {
   TrainConfig c;
-  c.risk.metric = "cvar";
+  c.risk.metric = RiskMetric::kCvar;
   c.risk.beta_range = {-0.5, 1.0};
   const auto e = error_of([&] { validate(c); });
   EXPECT_NE(e.find("risk.beta_range"), std::string::npos) << e;
@@ -93,7 +93,7 @@ TEST(Config, BetaRangeIsCheckedAgainstTheMetric) {
 TEST(Config, TomlRoundTripReproducesTheConfig) {
   TrainConfig c;
   c.seed = 99;
-  c.critic.loss = "quantile_l1";
+  c.critic.loss = ValueLoss::kQuantileL1;
   c.policy.critic_hidden = {7, 5, 3};
   c.risk.beta_range = {-1.0, 0.25};
   c.ppo.learning_rate = 1.2345e-4;

@@ -39,7 +39,7 @@ LoadedPolicy random_policy(const std::string& activation) {
   config.policy.actor_hidden = {32, 16};
   config.policy.critic_hidden = {24};
   config.critic.num_quantiles = kQuantiles;
-  ActorCritic policy(policy_shape(config, kObs, kActions, kBetaColumn), config.policy);
+  ActorCritic policy(PolicyShape{kObs, kActions, kBetaColumn, config.critic.outputs()}, config.policy);
   policy->update_normalizer(torch::randn({256, kObs}) * 2.0 + 0.5);
   torch::optim::Adam adam(policy->parameters());
   auto generator = at::make_generator<at::CPUGeneratorImpl>(1);

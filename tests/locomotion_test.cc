@@ -113,14 +113,14 @@ TEST(Rewards, TermsAndShapingBaselines) {
   for (double v : values) sum += v;
   config.only_positive = false;
   EXPECT_NEAR(combine_rewards(terms, values, config, 0.3), sum, 1e-12);
-  config.shaping = "ppo1";
+  config.shaping = RewardShaping::kPpo1;
   EXPECT_NEAR(combine_rewards(terms, values, config, 2.0), sum + value_of("tracking_lin_vel"),
               1e-12);
-  config.shaping = "ppo2";
+  config.shaping = RewardShaping::kPpo2;
   EXPECT_NEAR(combine_rewards(terms, values, config, 0.0), sum, 1e-9);
   EXPECT_LT(combine_rewards(terms, values, config, 0.25), sum);  // averse: low terms weigh more
   EXPECT_GT(combine_rewards(terms, values, config, -0.25), sum);
-  config.shaping = "none";
+  config.shaping = RewardShaping::kNone;
   config.only_positive = true;
   std::vector<double> negative(values.size(), -1.0);
   EXPECT_EQ(combine_rewards(terms, negative, config, 0.0), 0.0);

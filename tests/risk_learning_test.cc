@@ -26,8 +26,8 @@ TEST(RiskLearning, BetaDecidesTheRouteOnRiskyBridge) {
   const auto& seeking = rows[0];
   const auto& neutral = rows[1];
   const auto& averse = rows[2];  // wang: beta > 0 is risk-averse
-  EXPECT_GE(seeking.bridge_rate, 0.8);
-  EXPECT_LE(averse.bridge_rate, 0.2);
+  EXPECT_GE(seeking.task_metric("took_bridge"), 0.8);
+  EXPECT_LE(averse.task_metric("took_bridge"), 0.2);
   EXPECT_GT(seeking.fall_rate, neutral.fall_rate);
   EXPECT_GT(neutral.fall_rate, averse.fall_rate);
   std::filesystem::remove_all(dir);

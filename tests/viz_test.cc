@@ -1,5 +1,5 @@
-// The viewer and recorder: key and gamepad handling, timelines, scenes, headless rendering, and
-// `dppo play` / `dppo record` end to end.
+// The viewer and recorder (OpenGL): headless rendering, and `dppo play` / `dppo record` end to
+// end.
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -13,10 +13,8 @@
 #include "dppo/runner/checkpoint.h"
 #include "dppo/viz/headless_gl.h"
 #include "dppo/viz/renderer.h"
-#include "dppo/viz/scenes.h"
-#include "dppo/viz/step_up.h"
-#include "dppo/viz/teleop.h"
-#include "dppo/viz/timeline.h"
+#include "dppo/eval/timeline.h"
+#include "test_policies.h"
 
 namespace dppo::viz {
 namespace {
@@ -24,200 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using dppo::testing::run_cli;
 using dppo::testing::run_shell;
-
-TeleopState two_robots() {
-  TeleopState s;
-  s.betas = {0.0, 0.0};
-  return s;
-}
-
-TEST(Teleop, KeysStepTheCommandWithinLimits) {
-  const TeleopLimits limits = teleop_limits({-1.5, 1.5});
-  TeleopState s = two_robots();
-  for (int k = 0; k < 3; ++k) s = apply_key(s, Key::kForward, limits);
-  EXPECT_DOUBLE_EQ(s.vx, 0.3);  // exactly three steps, no rounding drift
-  for (int k = 0; k < 20; ++k) s = apply_key(s, Key::kForward, limits);
-  EXPECT_DOUBLE_EQ(s.vx, limits.max_vx);
-  s = apply_key(apply_key(s, Key::kLeft, limits), Key::kTurnRight, limits);
-  EXPECT_DOUBLE_EQ(s.vy, 0.1);
-  EXPECT_DOUBLE_EQ(s.yaw_rate, -0.1);
-  s = apply_key(s, Key::kStop, limits);
-  EXPECT_EQ(s.vx, 0);
-  EXPECT_EQ(s.vy, 0);
-  EXPECT_EQ(s.yaw_rate, 0);
-}
-
-TEST(Teleop, BetaKeysMoveTheSelectedRobotWithinTheTrainedRange) {
-  const TeleopLimits limits = teleop_limits({-1.5, 1.5});
-  EXPECT_DOUBLE_EQ(limits.beta_step, 0.1);
-  TeleopState s = two_robots();
-  s = apply_key(s, Key::kBetaUp, limits);  // all robots
-  EXPECT_DOUBLE_EQ(s.betas[0], 0.1);
-  EXPECT_DOUBLE_EQ(s.betas[1], 0.1);
-  s = apply_key(s, Key::kNextRobot, limits);
-  EXPECT_EQ(s.selected, 0);
-  s = apply_key(apply_key(s, Key::kNextRobot, limits), Key::kBetaDown, limits);
-  EXPECT_EQ(s.selected, 1);
-  EXPECT_DOUBLE_EQ(s.betas[0], 0.1);
-  EXPECT_NEAR(s.betas[1], 0.0, 1e-12);
-  s = apply_key(s, Key::kNextRobot, limits);
-  EXPECT_EQ(s.selected, -1);  // back to all
-  for (int k = 0; k < 40; ++k) s = apply_key(s, Key::kBetaUp, limits);
-  EXPECT_DOUBLE_EQ(s.betas[0], 1.5);
-  EXPECT_DOUBLE_EQ(s.betas[1], 1.5);
-}
-
-TEST(Teleop, ToggleKeysAndReset) {
-  const TeleopLimits limits;
-  TeleopState s = two_robots();
-  EXPECT_TRUE(apply_key(s, Key::kPause, limits).paused);
-  EXPECT_FALSE(apply_key(apply_key(s, Key::kPause, limits), Key::kPause, limits).paused);
-  EXPECT_FALSE(apply_key(s, Key::kFollow, limits).follow);
-  EXPECT_FALSE(apply_key(s, Key::kOverlay, limits).overlay);
-  EXPECT_TRUE(apply_key(s, Key::kReset, limits).reset_requested);
-  EXPECT_TRUE(apply_key(s, Key::kQuit, limits).quit);
-  TeleopState one;
-  one.betas = {0.0};
-  EXPECT_EQ(apply_key(one, Key::kNextRobot, limits).selected, -1);  // nothing to select
-}
-
-TEST(Teleop, GamepadSticksDriveAndBumpersMoveBeta) {
-  const TeleopLimits limits = teleop_limits({-1.5, 1.5});
-  TeleopState s = two_robots();
-  GamepadInput pad, idle;
-  pad.axes = {-1.0f, -0.5f, 0.05f, 0, 0, 0};  // left stick up-left, right stick in its dead zone
-  pad.buttons[kPadRightBumper] = true;
-  s = apply_gamepad(s, pad, idle, 0.5, limits);
-  EXPECT_DOUBLE_EQ(s.vx, 0.5 * limits.max_vx);
-  EXPECT_DOUBLE_EQ(s.vy, limits.max_vy);
-  EXPECT_EQ(s.yaw_rate, 0);
-  EXPECT_DOUBLE_EQ(s.betas[0], 0.25);  // range 3 / 6 per second, for 0.5 s
-  pad = {};
-  pad.buttons[kPadA] = true;
-  s = apply_gamepad(s, pad, idle, 0.02, limits);
-  EXPECT_TRUE(s.reset_requested);
-  s.reset_requested = false;
-  EXPECT_FALSE(apply_gamepad(s, pad, pad, 0.02, limits).reset_requested);  // held, not pressed
-}
-
-TEST(Timeline, ParsesEventsInTimeOrderAndAppliesThemOnce) {
-  const Timeline t = parse_timeline(
-      "duration = 4\n"
-      "[[event]]\nt = 2.0\nbeta = [-1.5, 1.5]\nreset = true\n"
-      "[[event]]\nt = 0\nvx = 1\nbeta = 0.5\n",
-      "tl.toml");
-  ASSERT_EQ(t.events.size(), 2u);
-  EXPECT_EQ(t.events[0].t, 0.0);
-  TeleopState s = two_robots();
-  s = apply_events(t, 0.0, 0.02, s);
-  EXPECT_EQ(s.vx, 1.0);
-  EXPECT_EQ(s.betas, (std::vector<double>{0.5, 0.5}));
-  EXPECT_FALSE(s.reset_requested);
-  s = apply_events(t, 0.02, 1.98, s);
-  EXPECT_EQ(s.betas[0], 0.5);
-  s = apply_events(t, 1.98, 2.0, s);  // [from, to): t = 2 belongs to the next step
-  EXPECT_EQ(s.betas[0], 0.5);
-  s = apply_events(t, 2.0, 2.02, s);
-  EXPECT_EQ(s.betas, (std::vector<double>{-1.5, 1.5}));
-  EXPECT_TRUE(s.reset_requested);
-  EXPECT_EQ(s.vx, 1.0);  // values hold until changed
-}
-
-void expect_error(const std::string& text, const std::string& message) {
-  try {
-    parse_timeline(text, "tl.toml");
-    ADD_FAILURE() << "no error for: " << text;
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
-  }
-}
-
-TEST(Timeline, BadFilesNameTheFileAndKey) {
-  expect_error("[[event]]\nt = 0\n", "tl.toml: key 'duration': missing");
-  expect_error("duration = 2\nspeed = 3\n", "tl.toml: key 'speed': unknown key");
-  expect_error("duration = 2\n[[event]]\nt = 0\nvz = 1\n",
-               "tl.toml: [[event]] number 1, key 'vz': unknown key");
-  expect_error("duration = 2\n[[event]]\nt = 3\n", "key 't': expected a time in [0, duration]");
-  expect_error("duration = 2\n[[event]]\nt = 0\nvx = \"fast\"\n", "key 'vx': expected a number");
-  expect_error("duration = 2\n[[event]]\nvx = 1\n", "key 't': missing");
-  expect_error("duration = [\n", "tl.toml:1: invalid TOML");
-  const Timeline t =
-      parse_timeline("duration = 2\n[[event]]\nt = 0\nbeta = [0, 1, 2]\n", "tl.toml");
-  const TeleopLimits limits = teleop_limits({-1.5, 1.5});
-  EXPECT_THROW(check_timeline(t, 2, limits), ConfigError);  // 3 betas for 2 robots
-  try {
-    check_timeline(t, 3, limits);
-    ADD_FAILURE();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("beta 2 is outside the policy's range [-1.5, 1.5]"),
-              std::string::npos)
-        << e.what();
-  }
-}
-
-TEST(Scenes, ObstacleCourseHasThePapersObstacles) {
-  const PlayScene scene = make_play_scene("course", TerrainConfig{}, 1);
-  ASSERT_TRUE(scene.terrain);
-  const HeightField& f = scene.terrain->field;
-  const double start = f.height_at(scene.start.x, scene.start.y);
-  EXPECT_NEAR(start, 0.75, 1e-6);
-  EXPECT_NEAR(f.height_at(3.25, 0), 0.50, 1e-6);                         // first 25 cm step down
-  EXPECT_NEAR(f.height_at(4.25, 0), 0.0, 1e-6);                          // bottom of the stairs
-  EXPECT_NEAR(f.height_at(8.2, 0), 0.55, 1e-6);                          // the barrier ...
-  EXPECT_NEAR(f.height_at(8.2, 3), 0.0, 1e-6);                           // ... with a way around it
-  EXPECT_NEAR(f.height_at(13.0, 0), 0.425, 1e-6);                        // half way up the ramp
-  EXPECT_NEAR(f.height_at(16.0, 0) - f.height_at(19.0, 0), 0.85, 1e-6);  // the pit
-}
-
-TEST(Scenes, StepAndTerrainScenes) {
-  const PlayScene step = make_play_scene("step:0.41", TerrainConfig{}, 1);
-  const HeightField& f = step.terrain->field;
-  EXPECT_NEAR(
-      f.height_at(step.start.x + 1.5, step.start.y) - f.height_at(step.start.x, step.start.y), 0.41,
-      1e-6);
-  const PlayScene stairs = make_play_scene("stairs_up:9", TerrainConfig{}, 1);
-  EXPECT_GT(stairs.terrain->field.height_at(stairs.start.x, stairs.start.y), 1.0);
-  EXPECT_FALSE(make_play_scene("flat", TerrainConfig{}, 1).terrain);
-  for (const char* bad : {"moon", "stairs_up:12", "step:high", "stairs_up:2.5"}) {
-    EXPECT_THROW(make_play_scene(bad, TerrainConfig{}, 1), std::invalid_argument) << bad;
-  }
-  try {
-    make_play_scene("moon", TerrainConfig{}, 1);
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("flat | course | step"), std::string::npos);
-  }
-  const auto poses = side_by_side({1, 2, 0.5}, 3, 1.5);
-  EXPECT_EQ(poses[0].y, 0.5);
-  EXPECT_EQ(poses[2].y, 3.5);
-  EXPECT_EQ(poses[1].x, 1.0);
-}
-
-TEST(Scenes, RiskAversionColoursFollowTheMetricsSign) {
-  EXPECT_GT(risk_aversion(RiskMetric::kWang, 1.5), 0.8);
-  EXPECT_LT(risk_aversion(RiskMetric::kWang, -1.5), -0.8);
-  EXPECT_NEAR(risk_aversion(RiskMetric::kWang, 0), 0, 1e-12);
-  EXPECT_GT(risk_aversion(RiskMetric::kCvar, 0.1), 0.8);
-  EXPECT_NEAR(risk_aversion(RiskMetric::kCvar, 1.0), 0, 1e-12);
-}
-
-// A real (untrained) quadruped policy checkpoint.
-fs::path flat_checkpoint() {
-  // per process: ctest runs the tests of this file in parallel processes
-  const auto dir = fs::temp_directory_path() / ("dppo_viz_test_" + std::to_string(getpid()));
-  fs::create_directories(dir);
-  const auto path = dir / "flat.pt";
-  if (fs::exists(path)) return path;
-  TrainConfig config;
-  config.task = "locomotion_flat";
-  config.critic.num_quantiles = 16;
-  config.policy.actor_hidden = config.policy.critic_hidden = {32};
-  torch::manual_seed(0);
-  ActorCritic policy(policy_shape(config, 49, 12, 48), config.policy);
-  torch::optim::Adam adam(policy->parameters(), 1e-3);
-  auto generator = at::make_generator<at::CPUGeneratorImpl>(1);
-  save_checkpoint(path, config, policy, adam, generator, {});
-  return path;
-}
+using dppo::testing::flat_checkpoint;
 
 TEST(Render, HeadlessFrameShowsTheRobot) {
   SessionOptions options;
@@ -299,26 +104,6 @@ TEST(Play, OpensAWindowOrSaysThereIsNoDisplay) {
   }
   r = run_cli(args + " --betas=-1,0,1 --scene course", "xvfb-run -a -s '-screen 0 1280x1024x24'");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-}
-
-TEST(StepUp, EveryTrialHasOneOutcome) {
-  StepUpOptions options;
-  options.checkpoint = flat_checkpoint();
-  options.heights = {0.41};
-  options.betas = {-1.0, 1.0};
-  options.trials = 4;
-  options.duration = 1.0;
-  const auto rows = step_up_experiment(options);
-  ASSERT_EQ(rows.size(), 2u);
-  for (const auto& r : rows) {
-    EXPECT_EQ(r.trials, 4);
-    EXPECT_NEAR(r.refusal + r.failure + r.success, 1.0, 1e-12);
-    EXPECT_EQ(r.success, 0.0);  // an untrained policy does not get up a 41 cm step in 1 s
-    EXPECT_LE(r.fell, r.failure + 1e-12);
-  }
-  const std::string json = step_up_json(rows);
-  EXPECT_NE(json.find("\"step_height\": 0.41, \"beta\": -1, \"trials\": 4"), std::string::npos)
-      << json;
 }
 
 }  // namespace

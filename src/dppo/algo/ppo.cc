@@ -1,5 +1,7 @@
 #include "dppo/algo/ppo.h"
 
+#include <ATen/CPUGeneratorImpl.h>
+
 #include "dppo/algo/returns.h"
 #include "dppo/algo/sr_lambda.h"
 #include "dppo/algo/value_losses.h"
@@ -13,14 +15,87 @@ torch::Tensor flat(const torch::Tensor& t) {
 }
 }  // namespace
 
-Ppo::Ppo(ActorCritic policy, const TrainConfig& config)
+Ppo::Ppo(ActorCritic policy, const PpoConfig& ppo, const CriticConfig& critic, RiskMetric metric,
+         int64_t num_envs, int64_t steps_per_env, uint64_t seed)
     : policy_(std::move(policy)),
-      ppo_(config.ppo),
-      critic_(config.critic),
-      metric_(risk_metric(config)),
-      distributional_(is_distributional(config)),
-      optimizer_(policy_->parameters(), torch::optim::AdamOptions(config.ppo.learning_rate)),
-      learning_rate_(config.ppo.learning_rate) {}
+      ppo_(ppo),
+      critic_(critic),
+      metric_(metric),
+      optimizer_(policy_->parameters(), torch::optim::AdamOptions(ppo.learning_rate)),
+      learning_rate_(ppo.learning_rate),
+      generator_(at::make_generator<at::CPUGeneratorImpl>(seed)),
+      rollout_(steps_per_env, num_envs, policy_->shape()) {}
+
+torch::Tensor Ppo::act(const torch::Tensor& raw) {
+  torch::NoGradGuard no_grad;
+  Rollout& r = rollout_;
+  const int64_t t = step_;
+  if (t == 0) r.action_std = policy_->actor->std().detach().clone();
+  policy_->update_normalizer(raw);
+  const auto obs = policy_->normalize(raw);
+  const auto mean = policy_->action_mean(obs);
+  const auto actions = mean + r.action_std * torch::randn(mean.sizes(), generator_);
+  r.obs[t] = obs;
+  r.actions[t] = actions;
+  r.means[t] = mean;
+  r.log_probs[t] = policy_->actor->log_prob(mean, actions);
+  r.values[t] = policy_->critic_values(obs);
+  const int64_t beta_column = policy_->shape().beta_column;
+  if (beta_column >= 0) r.beta[t] = raw.select(1, beta_column);
+  return actions;
+}
+
+void Ppo::process_env_step(const EnvStep& step) {
+  torch::NoGradGuard no_grad;
+  Rollout& r = rollout_;
+  const int64_t t = step_++;
+  r.rewards[t] = step.rewards;
+  r.terminated[t] = step.terminated;
+  r.timed_out[t] = step.timed_out;
+  // critic outputs at the true final observation of timed-out episodes, for bootstrapping
+  const auto index = r.timed_out[t].nonzero().squeeze(1);
+  if (index.numel() == 0) return;
+  const auto values =
+      policy_->critic_values(policy_->normalize(step.final_obs.index_select(0, index)));
+  r.at_timeout[t].index_copy_(0, index, values);
+}
+
+UpdateStats Ppo::update(const torch::Tensor& raw_obs) {
+  if (step_ != rollout_.steps()) throw std::logic_error("Ppo::update before the rollout is full");
+  {
+    torch::NoGradGuard no_grad;
+    rollout_.last_values = policy_->critic_values(policy_->normalize(raw_obs));
+  }
+  step_ = 0;
+  compute_targets(rollout_, generator_);
+  UpdateStats stats = optimize(rollout_, generator_);
+  stats.emplace_back("action_std", policy_->actor->std().mean().item<double>());
+  return stats;
+}
+
+void Ppo::save(torch::serialize::OutputArchive& archive) const {
+  torch::serialize::OutputArchive policy_archive, optimizer_archive;
+  policy_->save(policy_archive);
+  optimizer_.save(optimizer_archive);
+  archive.write("policy", policy_archive);
+  archive.write("optimizer", optimizer_archive);
+  archive.write("generator", generator_.get_state());
+  archive.write("learning_rate", torch::tensor(learning_rate_, torch::kFloat64));
+}
+
+void Ppo::load(torch::serialize::InputArchive& archive) {
+  torch::serialize::InputArchive policy_archive, optimizer_archive;
+  archive.read("policy", policy_archive);
+  archive.read("optimizer", optimizer_archive);
+  policy_->load(policy_archive);
+  optimizer_.load(optimizer_archive);
+  torch::Tensor generator_state, lr;
+  archive.read("generator", generator_state);
+  generator_.set_state(generator_state);
+  archive.read("learning_rate", lr);
+  set_learning_rate(lr.item<double>());
+  step_ = 0;
+}
 
 void Ppo::set_learning_rate(double lr) {
   learning_rate_ = lr;
@@ -31,7 +106,7 @@ void Ppo::set_learning_rate(double lr) {
 
 torch::Tensor Ppo::risk_values(const torch::Tensor& critic_outputs,
                                const torch::Tensor& beta) const {
-  if (!distributional_) return critic_outputs.select(-1, 0);
+  if (!critic_.distributional()) return critic_outputs.select(-1, 0);
   const auto rows = critic_outputs.reshape({-1, critic_outputs.size(-1)});
   return distorted_value(metric_, rows, beta.reshape({-1})).reshape(beta.sizes());
 }
@@ -44,7 +119,7 @@ void Ppo::compute_targets(Rollout& r, torch::Generator& generator) const {
   const auto next_values = risk_values(next, r.beta);
   auto advantages = generalized_advantages(r.rewards, values, next_values, r.terminated, done,
                                            ppo_.gamma, ppo_.lambda);
-  if (distributional_) {
+  if (critic_.distributional()) {
     r.value_targets = sr_lambda_targets(r.rewards, r.values, next, r.terminated, done, ppo_.gamma,
                                         critic_.sr_lambda, generator);
   } else {
@@ -58,7 +133,7 @@ void Ppo::compute_targets(Rollout& r, torch::Generator& generator) const {
 
 torch::Tensor Ppo::value_loss(const torch::Tensor& pred, const torch::Tensor& old_values,
                               const torch::Tensor& targets, torch::Generator& generator) const {
-  if (!distributional_) {
+  if (!critic_.distributional()) {
     const auto returns = targets.select(-1, 0);
     const auto v = pred.select(-1, 0);
     const auto error = (v - returns).pow(2);
@@ -67,9 +142,10 @@ torch::Tensor Ppo::value_loss(const torch::Tensor& pred, const torch::Tensor& ol
     const auto clipped = old + (v - old).clamp(-ppo_.clip, ppo_.clip);
     return torch::max(error, (clipped - returns).pow(2)).mean();
   }
-  if (critic_.loss == "quantile_huber")
+  if (critic_.loss == ValueLoss::kQuantileHuber) {
     return quantile_huber_loss(pred, targets, critic_.huber_kappa);
-  if (critic_.loss == "quantile_l1") return quantile_l1_loss(pred, targets);
+  }
+  if (critic_.loss == ValueLoss::kQuantileL1) return quantile_l1_loss(pred, targets);
   if (critic_.energy_samples > 0) {
     return energy_distance(resample(pred, critic_.energy_samples, generator),
                            resample(targets, critic_.energy_samples, generator));
@@ -87,7 +163,7 @@ void Ppo::adapt_learning_rate(const torch::Tensor& old_means, const torch::Tenso
                       .mean()
                       .item<double>();
   kl_out = kl;
-  if (ppo_.schedule != "adaptive") return;
+  if (ppo_.schedule != LearningRateSchedule::kAdaptive) return;
   if (kl > 2 * ppo_.desired_kl) {
     set_learning_rate(std::max(1e-5, learning_rate_ / 1.5));
   } else if (kl < ppo_.desired_kl / 2 && kl > 0) {
@@ -95,13 +171,13 @@ void Ppo::adapt_learning_rate(const torch::Tensor& old_means, const torch::Tenso
   }
 }
 
-UpdateStats Ppo::update(const Rollout& r, torch::Generator& generator) {
+UpdateStats Ppo::optimize(const Rollout& r, torch::Generator& generator) {
   const auto obs = flat(r.obs), actions = flat(r.actions), old_log_probs = flat(r.log_probs);
   const auto old_means = flat(r.means), advantages = flat(r.advantages);
   const auto old_values = flat(r.values), targets = flat(r.value_targets);
   const int64_t total = obs.size(0);
   const int64_t batch = total / ppo_.minibatches;
-  UpdateStats stats;
+  double surrogate_sum = 0, value_sum = 0, entropy_sum = 0, kl_sum = 0, clip_sum = 0;
   int updates = 0;
   for (int epoch = 0; epoch < ppo_.epochs; ++epoch) {
     const auto order = torch::randperm(total, generator, torch::kLong);
@@ -131,21 +207,18 @@ UpdateStats Ppo::update(const Rollout& r, torch::Generator& generator) {
       torch::nn::utils::clip_grad_norm_(policy_->parameters(), ppo_.max_grad_norm);
       optimizer_.step();
 
-      stats.surrogate_loss += surrogate.item<double>();
-      stats.value_loss += v_loss.item<double>();
-      stats.entropy += entropy.item<double>();
-      stats.kl += kl;
-      stats.clip_fraction +=
-          ((ratio - 1).abs() > ppo_.clip).to(torch::kFloat).mean().item<double>();
+      surrogate_sum += surrogate.item<double>();
+      value_sum += v_loss.item<double>();
+      entropy_sum += entropy.item<double>();
+      kl_sum += kl;
+      clip_sum += ((ratio - 1).abs() > ppo_.clip).to(torch::kFloat).mean().item<double>();
       ++updates;
     }
   }
-  for (double* s : {&stats.surrogate_loss, &stats.value_loss, &stats.entropy, &stats.kl,
-                    &stats.clip_fraction}) {
-    *s /= std::max(updates, 1);
-  }
-  stats.learning_rate = learning_rate_;
-  return stats;
+  const double n = std::max(updates, 1);
+  return {{"surrogate_loss", surrogate_sum / n}, {"value_loss", value_sum / n},
+          {"entropy", entropy_sum / n},          {"kl", kl_sum / n},
+          {"clip_fraction", clip_sum / n},       {"learning_rate", learning_rate_}};
 }
 
 }  // namespace dppo

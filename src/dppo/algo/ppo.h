@@ -4,33 +4,35 @@
 
 #include <torch/torch.h>
 
+#include "dppo/algo/algorithm.h"
+#include "dppo/algo/ppo_config.h"
 #include "dppo/algo/rollout.h"
-#include "dppo/config/train_config.h"
-#include "dppo/nn/actor_critic.h"
+#include "dppo/risk/distortion.h"
 
 namespace dppo {
 
-struct UpdateStats {
-  double surrogate_loss = 0;
-  double value_loss = 0;
-  double entropy = 0;
-  double kl = 0;
-  double learning_rate = 0;
-  double clip_fraction = 0;
-};
-
-class Ppo {
+class Ppo final : public Algorithm {
  public:
-  Ppo(ActorCritic policy, const TrainConfig& config);
+  // A rollout of steps_per_env steps of num_envs envs per update; seed drives action noise,
+  // minibatch order and the SR(lambda) replacement draws.
+  Ppo(ActorCritic policy, const PpoConfig& ppo, const CriticConfig& critic, RiskMetric metric,
+      int64_t num_envs, int64_t steps_per_env, uint64_t seed);
 
-  // Risk value of critic outputs [..., K] under per-sample beta [...] -> [...].
+  torch::Tensor act(const torch::Tensor& raw_obs) override;
+  void process_env_step(const EnvStep& step) override;
+  UpdateStats update(const torch::Tensor& raw_obs) override;
+  ActorCritic& policy() override { return policy_; }
+  void save(torch::serialize::OutputArchive& archive) const override;
+  void load(torch::serialize::InputArchive& archive) override;
+
+  // The parts of update(), for tests and benchmarks:
+  // risk value of critic outputs [..., K] under per-sample beta [...] -> [...];
   torch::Tensor risk_values(const torch::Tensor& critic_outputs, const torch::Tensor& beta) const;
-  // Advantages and value targets of a full rollout.
+  // advantages and value targets of a full rollout;
   void compute_targets(Rollout& rollout, torch::Generator& generator) const;
-  // Epochs x minibatches of clipped-surrogate and value-loss steps.
-  UpdateStats update(const Rollout& rollout, torch::Generator& generator);
+  // epochs x minibatches of clipped-surrogate and value-loss steps.
+  UpdateStats optimize(const Rollout& rollout, torch::Generator& generator);
 
-  torch::optim::Adam& optimizer() { return optimizer_; }
   double learning_rate() const { return learning_rate_; }
   void set_learning_rate(double lr);
 
@@ -44,9 +46,11 @@ class Ppo {
   PpoConfig ppo_;
   CriticConfig critic_;
   RiskMetric metric_;
-  bool distributional_;
   torch::optim::Adam optimizer_;
   double learning_rate_;
+  torch::Generator generator_;
+  Rollout rollout_;
+  int64_t step_ = 0;  // next row of the rollout
 };
 
 }  // namespace dppo

@@ -10,105 +10,16 @@
 #include <variant>
 #include <vector>
 
-#include "dppo/config/config_fields.h"
+#include "dppo/tasks/registry.h"
 
 namespace dppo {
 
 namespace {
 
-// The one list of configurable keys.
+// Every configurable key: the core sections and each task's section.
 std::vector<Field> fields(TrainConfig& c) {
-  auto& rb = c.risky_bridge;
-  std::vector<Field> all = {
-      {"task", &c.task, "task to train (see `dppo train --help` for the list)"},
-      {"seed", &c.seed, "seed of every random generator of the run", 0, 1e18},
-      {"env.num_envs", &c.env.num_envs, "parallel environment instances", 1, 1 << 20},
-      {"env.num_threads", &c.env.num_threads, "env stepping threads, 0 = all cores", 0, 256},
-      {"risk.metric",
-       &c.risk.metric,
-       "risk metric applied to the value distribution in GAE",
-       -kInf,
-       kInf,
-       {"neutral", "wang", "cvar", "var"}},
-      {"risk.beta_range", &c.risk.beta_range,
-       "[min, max] of the beta sampled per env; [] = the metric's default"},
-      {"policy.actor_hidden", &c.policy.actor_hidden, "actor MLP hidden sizes", 1, 1 << 16},
-      {"policy.critic_hidden", &c.policy.critic_hidden, "critic MLP hidden sizes", 1, 1 << 16},
-      {"policy.activation",
-       &c.policy.activation,
-       "hidden activation",
-       -kInf,
-       kInf,
-       {"elu", "relu", "tanh"}},
-      {"policy.init_noise_std", &c.policy.init_noise_std, "initial action std", 1e-6, 100},
-      {"policy.min_noise_std", &c.policy.min_noise_std, "lower clamp of the action std", 0, 100},
-      {"policy.normalize_observations", &c.policy.normalize_observations,
-       "empirical observation normalisation"},
-      {"policy.critic_sees_beta", &c.policy.critic_sees_beta,
-       "feed beta to the critic too (the paper does not)"},
-      {"critic.kind",
-       &c.critic.kind,
-       "expected = PPO, quantile = DPPO",
-       -kInf,
-       kInf,
-       {"expected", "quantile"}},
-      {"critic.num_quantiles", &c.critic.num_quantiles, "quantiles N of the critic", 1, 10000},
-      {"critic.loss",
-       &c.critic.loss,
-       "distributional critic loss",
-       -kInf,
-       kInf,
-       {"energy", "quantile_huber", "quantile_l1"}},
-      {"critic.energy_samples", &c.critic.energy_samples,
-       "energy loss: 0 = exact over all samples, > 0 = resample this many", 0, 100000},
-      {"critic.huber_kappa", &c.critic.huber_kappa, "quantile Huber threshold", 1e-9, 1e9},
-      {"critic.sr_lambda", &c.critic.sr_lambda, "SR(lambda): 0 = 1-step, 1 = N-step targets", 0, 1},
-      {"ppo.epochs", &c.ppo.epochs, "passes over each rollout", 1, 1000},
-      {"ppo.minibatches", &c.ppo.minibatches, "minibatches per epoch", 1, 100000},
-      {"ppo.clip", &c.ppo.clip, "surrogate clip epsilon", 0, 10},
-      {"ppo.entropy_coef", &c.ppo.entropy_coef, "entropy bonus coefficient", 0, 100},
-      {"ppo.value_coef", &c.ppo.value_coef, "value loss coefficient", 0, 1e6},
-      {"ppo.clip_value_loss", &c.ppo.clip_value_loss, "clipped value loss (expected critic)"},
-      {"ppo.max_grad_norm", &c.ppo.max_grad_norm, "gradient norm clip", 0, 1e9},
-      {"ppo.learning_rate", &c.ppo.learning_rate, "Adam learning rate (initial)", 1e-9, 1},
-      {"ppo.schedule",
-       &c.ppo.schedule,
-       "learning-rate schedule",
-       -kInf,
-       kInf,
-       {"adaptive", "fixed"}},
-      {"ppo.desired_kl", &c.ppo.desired_kl, "KL target of the adaptive schedule", 1e-9, 10},
-      {"ppo.gamma", &c.ppo.gamma, "discount factor", 0, 1},
-      {"ppo.lambda", &c.ppo.lambda, "GAE lambda", 0, 1},
-      {"ppo.normalize_advantages", &c.ppo.normalize_advantages, "advantages to mean 0, std 1"},
-      {"runner.iterations", &c.runner.iterations, "training iterations", 0, 1e9},
-      {"runner.steps_per_env", &c.runner.steps_per_env, "rollout length per iteration", 1, 1e6},
-      {"runner.save_interval", &c.runner.save_interval, "iterations between numbered checkpoints",
-       1, 1e9},
-      {"runner.torch_threads", &c.runner.torch_threads, "LibTorch threads, 0 = all cores", 0, 256},
-      {"risky_bridge.goal_x", &rb.goal_x, "m, the goal line x = goal_x", 0.1, 1000},
-      {"risky_bridge.pit_x_min", &rb.pit_x_min, "m, start of the pit beside the walkway", 0, 1000},
-      {"risky_bridge.pit_x_max", &rb.pit_x_max, "m, end of the pit", 0, 1000},
-      {"risky_bridge.walkway_width", &rb.walkway_width, "m, walkable y in [0, width]", 0.1, 1000},
-      {"risky_bridge.bridge_width", &rb.bridge_width, "m, the fast strip along the edge", 0, 1000},
-      {"risky_bridge.max_step", &rb.max_step, "m, largest move per step", 1e-3, 100},
-      {"risky_bridge.slow_speed", &rb.slow_speed, "speed factor far from the edge", 0.01, 1},
-      {"risky_bridge.gust_probability", &rb.gust_probability, "gust chance per step beside the pit",
-       0, 1},
-      {"risky_bridge.gust_push", &rb.gust_push, "m, largest push of a gust toward the pit", 1e-3,
-       100},
-      {"risky_bridge.start_y", &rb.start_y, "m, start position in y", 0, 1000},
-      {"risky_bridge.start_noise", &rb.start_noise, "m, start offset range in y (evaluation)", 0,
-       100},
-      {"risky_bridge.train_spawn_half_width", &rb.train_spawn_half_width,
-       "m, start offset range in y while training", 0, 100},
-      {"risky_bridge.progress_reward", &rb.progress_reward, "reward per m gained", -1e6, 1e6},
-      {"risky_bridge.step_cost", &rb.step_cost, "cost per step", -1e6, 1e6},
-      {"risky_bridge.goal_reward", &rb.goal_reward, "reward at the goal", -1e6, 1e6},
-      {"risky_bridge.fall_penalty", &rb.fall_penalty, "penalty for falling", -1e6, 1e6},
-      {"risky_bridge.max_steps", &rb.max_steps, "steps before timeout", 1, 1e6},
-  };
-  for (auto& f : locomotion_fields(c.locomotion)) all.push_back(std::move(f));
+  std::vector<Field> all = core_fields(c);
+  for (auto& f : task_config_fields(c)) all.push_back(std::move(f));
   return all;
 }
 
@@ -171,23 +82,30 @@ std::vector<T> checked_list(const toml::node& node, const Field& f, const std::s
   return out;
 }
 
+// a string, one of the field's choices where it has any
+std::string checked_choice(const toml::node& node, const Field& f, const std::string& where) {
+  if (!node.is_string()) throw ConfigError(where + "expected a string");
+  const std::string value = *node.value<std::string>();
+  if (!f.choices.empty() &&
+      std::find(f.choices.begin(), f.choices.end(), value) == f.choices.end()) {
+    std::string list;
+    for (const auto& c : f.choices) list += (list.empty() ? "" : ", ") + c;
+    throw ConfigError(where + "'" + value + "' is not one of: " + list);
+  }
+  return value;
+}
+
 void assign(const Field& f, const toml::node& node, const std::string& where) {
   std::visit(
-      [&](auto* target) {
+      [&](auto target) {
         using T = std::remove_pointer_t<decltype(target)>;
         if constexpr (std::is_same_v<T, bool>) {
           if (!node.is_boolean()) throw ConfigError(where + "expected true or false");
           *target = *node.value<bool>();
         } else if constexpr (std::is_same_v<T, std::string>) {
-          if (!node.is_string()) throw ConfigError(where + "expected a string");
-          const std::string value = *node.value<std::string>();
-          if (!f.choices.empty() &&
-              std::find(f.choices.begin(), f.choices.end(), value) == f.choices.end()) {
-            std::string list;
-            for (const auto& c : f.choices) list += (list.empty() ? "" : ", ") + c;
-            throw ConfigError(where + "'" + value + "' is not one of: " + list);
-          }
-          *target = value;
+          *target = checked_choice(node, f, where);
+        } else if constexpr (std::is_same_v<T, ChoiceRef>) {
+          target.set(checked_choice(node, f, where));
         } else if constexpr (std::is_same_v<T, std::vector<int>>) {
           *target = checked_list<int>(node, f, where);
         } else if constexpr (std::is_same_v<T, std::vector<double>>) {
@@ -228,9 +146,11 @@ toml::table parse(std::string_view text, const std::string& source) {
 
 void format_value(std::ostream& out, const FieldRef& ref) {
   std::visit(
-      [&](auto* value) {
+      [&](auto value) {
         using T = std::remove_pointer_t<decltype(value)>;
-        if constexpr (std::is_same_v<T, bool>) {
+        if constexpr (std::is_same_v<T, ChoiceRef>) {
+          out << toml::value<std::string>(value.get());
+        } else if constexpr (std::is_same_v<T, bool>) {
           out << (*value ? "true" : "false");
         } else if constexpr (std::is_same_v<T, std::string>) {
           out << toml::value<std::string>(*value);
@@ -253,32 +173,6 @@ void format_value(std::ostream& out, const FieldRef& ref) {
         }
       },
       ref);
-}
-
-void check_range_pair(const std::vector<double>& range, const std::string& key) {
-  if (range.size() != 2 || range[0] > range[1]) {
-    throw ConfigError("config: key '" + key + "': expected [min, max] with min <= max");
-  }
-}
-
-void validate_locomotion(const LocomotionConfig& c) {
-  check_range_pair(c.commands.lin_vel_x, "locomotion.commands.lin_vel_x");
-  check_range_pair(c.commands.lin_vel_y, "locomotion.commands.lin_vel_y");
-  check_range_pair(c.commands.heading, "locomotion.commands.heading");
-  check_range_pair(c.domain_rand.friction, "locomotion.domain_rand.friction");
-  check_range_pair(c.domain_rand.added_mass, "locomotion.domain_rand.added_mass");
-  double total = 0;
-  for (double p : c.terrain.proportions) total += p;
-  if (c.terrain.proportions.size() != 8 || total <= 0) {
-    throw ConfigError(
-        "config: key 'locomotion.terrain.proportions': expected 8 non-negative shares with a "
-        "positive sum");
-  }
-  if (c.control.actuator == "network" && c.control.actuator_network.empty()) {
-    throw ConfigError(
-        "config: key 'locomotion.control.actuator_network': required when "
-        "locomotion.control.actuator = network");
-  }
 }
 
 }  // namespace
@@ -316,12 +210,12 @@ void apply_override(TrainConfig& config, std::string_view assignment) {
 }
 
 void validate(const TrainConfig& config) {
-  const RiskMetric metric = risk_metric(config);
+  const RiskMetric metric = config.risk.metric;
   const auto& range = config.risk.beta_range;
   if (!range.empty() && range.size() != 2) {
     throw ConfigError("config: key 'risk.beta_range': expected [min, max] or []");
   }
-  const BetaRange beta = beta_range(config);
+  const BetaRange beta = config.risk.range();
   const BetaRange valid = valid_range(metric);
   if (beta.min > beta.max || beta.min < valid.min || beta.max > valid.max) {
     std::ostringstream message;
@@ -329,10 +223,7 @@ void validate(const TrainConfig& config) {
             << "] is not a valid range for " << sign_convention(metric);
     throw ConfigError(message.str());
   }
-  if (config.risky_bridge.pit_x_max <= config.risky_bridge.pit_x_min) {
-    throw ConfigError("config: key 'risky_bridge.pit_x_max': must exceed risky_bridge.pit_x_min");
-  }
-  validate_locomotion(config.locomotion);
+  validate_task_configs(config);
 }
 
 std::string to_toml(const TrainConfig& config) {

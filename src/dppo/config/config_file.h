@@ -5,14 +5,12 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "dppo/config/field.h"
 #include "dppo/config/train_config.h"
 
 namespace dppo {
-
-struct ConfigError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // Applies the keys of a TOML file to `config`; unknown keys, wrong types and out-of-range values
 // throw ConfigError naming `path` and the key.
@@ -23,6 +21,9 @@ void apply_config_text(TrainConfig& config, std::string_view text, const std::st
 void apply_override(TrainConfig& config, std::string_view assignment);
 // Cross-key checks (for example the beta range against the metric); throws ConfigError.
 void validate(const TrainConfig& config);
+
+// The keys of the core sections (config/core_fields.cc); tasks declare theirs in their folders.
+std::vector<Field> core_fields(TrainConfig& c);
 
 // The whole config as TOML, each key with its description; reads back to the same config.
 std::string to_toml(const TrainConfig& config);

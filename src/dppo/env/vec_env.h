@@ -16,12 +16,20 @@ namespace dppo {
 
 using Rng = std::mt19937_64;
 
-// Static description of a task's spaces.
+// An episode metric that evaluations show as a column of their tables.
+struct ReportColumn {
+  std::string metric;  // one of EnvSpec::episode_metrics
+  std::string column;  // its name in tables and JSON rows
+};
+
+// Static description of a task's spaces and of what its evaluations report.
 struct EnvSpec {
   int num_obs = 0;
   int num_actions = 0;
   int beta_column = -1;  // observation column holding the risk parameter beta (-1: none)
   std::vector<std::string> episode_metrics;  // names of per-episode task metrics
+  std::string fall_metric;  // the episode metric that counts falls; "" = early terminations
+  std::vector<ReportColumn> report_columns;
 };
 
 // One finished episode.

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dppo/runner/checkpoint.h"
@@ -11,22 +12,25 @@
 namespace dppo {
 
 struct RiskSweepRow {
-  std::string algorithm;  // ppo, dppo-wang, dppo-cvar, ...
+  std::string algorithm;  // ppo, dppo-wang, dppo-cvar, ppo1, ...
   std::string metric;     // the risk metric beta belongs to
   double beta = 0;
   int64_t episodes = 0;
   double mean_return = 0;
   double mean_length = 0;
-  double fall_rate = 0;     // the task's "fell" metric, else the early-termination rate
-  double bridge_rate = -1;  // the task's "took_bridge" metric, -1 where the task has none
-  std::vector<std::pair<std::string, double>> task_metrics;
+  double fall_rate = 0;  // the task's fall metric, else the early-termination rate
+  std::vector<std::pair<std::string, double>> columns;       // the task's report columns
+  std::vector<std::pair<std::string, double>> task_metrics;  // every episode metric's mean
+
+  double task_metric(const std::string& name) const;  // NaN where the task has none
 };
 
 // Name of the method of a config: ppo1 / ppo2 for the reward-shaping baselines, "ppo" for the
 // expected critic, else "dppo-<metric>".
 std::string algorithm_name(const TrainConfig& config);
-// The betas the paper reports for a method: wang {-1.5, -0.5, 0, 0.5, 1.5}, cvar {0.1, 0.5, 1},
-// ppo1 {0, 0.5, 1, 1.5, 2}, ppo2 {-0.25, -0.125, 0, 0.125, 0.25}.
+// The betas the paper reports for a method: its risk metric's (wang {-1.5, -0.5, 0, 0.5, 1.5},
+// cvar {0.1, 0.5, 1}) or its reward-shaping baseline's (ppo1 {0, 0.5, 1, 1.5, 2}, ppo2 {-0.25,
+// -0.125, 0, 0.125, 0.25}).
 std::vector<double> default_sweep_betas(const TrainConfig& config);
 
 std::vector<RiskSweepRow> risk_sweep(LoadedPolicy& loaded, const std::vector<double>& betas,

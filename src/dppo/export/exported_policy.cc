@@ -52,11 +52,11 @@ ExportedPolicy extract_policy(const LoadedPolicy& loaded, bool with_critic) {
     out.critic_columns.assign(columns.data_ptr<int64_t>(),
                               columns.data_ptr<int64_t>() + columns.numel());
   }
-  const RiskMetric metric = risk_metric(loaded.config);
-  const BetaRange range = beta_range(loaded.config);
+  const RiskMetric metric = loaded.config.risk.metric;
+  const BetaRange range = loaded.config.risk.range();
   out.task = loaded.config.task;
   out.algorithm = algorithm_name(loaded.config);
-  out.metric = loaded.config.risk.metric;
+  out.metric = to_string(loaded.config.risk.metric);
   out.sign_convention = sign_convention(metric);
   out.beta_min = range.min;
   out.beta_max = range.max;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "dppo/export/exported_policy.h"
+#include "dppo/util/json.h"
 
 namespace dppo {
 
@@ -33,12 +34,13 @@ std::string mlp_script(torch::jit::Module& module, const std::vector<DenseLayer>
 }
 
 std::string metadata_json(const ExportedPolicy& p) {
-  std::ostringstream s;
-  s << "{\"task\": \"" << p.task << "\", \"algorithm\": \"" << p.algorithm << "\", \"metric\": \""
-    << p.metric << "\", \"beta_range\": [" << p.beta_min << ", " << p.beta_max
-    << "], \"sign_convention\": \"" << p.sign_convention << "\", \"observation_layout\": \""
-    << p.observation_layout << "\"}";
-  return s.str();
+  const Json metadata = {{"task", p.task},
+                         {"algorithm", p.algorithm},
+                         {"metric", p.metric},
+                         {"beta_range", {p.beta_min, p.beta_max}},
+                         {"sign_convention", p.sign_convention},
+                         {"observation_layout", p.observation_layout}};
+  return metadata.dump();
 }
 
 }  // namespace

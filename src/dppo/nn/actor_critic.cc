@@ -2,11 +2,6 @@
 
 namespace dppo {
 
-PolicyShape policy_shape(const TrainConfig& config, int num_obs, int num_actions, int beta_column) {
-  return {num_obs, num_actions, beta_column,
-          is_distributional(config) ? config.critic.num_quantiles : 1};
-}
-
 ActorCriticImpl::ActorCriticImpl(const PolicyShape& shape, const PolicyConfig& config)
     : shape_(shape), normalize_(config.normalize_observations) {
   std::vector<int64_t> columns;

@@ -4,7 +4,7 @@
 
 #include <torch/torch.h>
 
-#include "dppo/config/train_config.h"
+#include "dppo/nn/policy_config.h"
 #include "dppo/nn/networks.h"
 
 namespace dppo {
@@ -16,8 +16,6 @@ struct PolicyShape {
   int64_t critic_outputs = 1;  // 1 = expected value, N = quantiles
 };
 
-// The shape of the policy of a config on a task with these spaces.
-PolicyShape policy_shape(const TrainConfig& config, int num_obs, int num_actions, int beta_column);
 
 class ActorCriticImpl : public torch::nn::Module {
  public:

@@ -7,80 +7,25 @@
 
 namespace dppo {
 
-RiskMetric parse_risk_metric(std::string_view name) {
-  if (name == "neutral") return RiskMetric::kNeutral;
-  if (name == "wang") return RiskMetric::kWang;
-  if (name == "cvar") return RiskMetric::kCvar;
-  if (name == "var") return RiskMetric::kVar;
-  throw std::invalid_argument("unknown risk metric '" + std::string(name) +
-                              "' (expected one of: neutral, wang, cvar, var)");
-}
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
 
-std::string to_string(RiskMetric metric) {
-  switch (metric) {
-    case RiskMetric::kNeutral:
-      return "neutral";
-    case RiskMetric::kWang:
-      return "wang";
-    case RiskMetric::kCvar:
-      return "cvar";
-    case RiskMetric::kVar:
-      return "var";
+const RiskMetricInfo& risk_metric_info(RiskMetric metric) {
+  static const std::vector<RiskMetricInfo> table = {
+      {RiskMetric::kNeutral, {0.0, 0.0}, {-kInf, kInf}, 0.0, false, {0.0},
+       "neutral: beta has no effect on the value"},
+      {RiskMetric::kWang, {-1.5, 1.5}, {-kInf, kInf}, 0.0, true, {-1.5, -0.5, 0.0, 0.5, 1.5},
+       "wang: beta > 0 = risk-averse, beta < 0 = risk-seeking, 0 = neutral"},
+      {RiskMetric::kCvar, {0.05, 1.0}, {1e-6, 1.0}, 1.0, false, {0.1, 0.5, 1.0},
+       "cvar: beta in (0, 1], smaller = more risk-averse, 1 = neutral"},
+      {RiskMetric::kVar, {0.05, 1.0}, {1e-6, 1.0}, 0.5, false, {0.1, 0.5, 1.0},
+       "var: beta in (0, 1] is the quantile level, smaller = more averse"},
+  };
+  for (const auto& row : table) {
+    if (row.metric == metric) return row;
   }
-  return "?";
-}
-
-BetaRange default_training_range(RiskMetric metric) {
-  switch (metric) {
-    case RiskMetric::kWang:
-      return {-1.5, 1.5};
-    case RiskMetric::kCvar:
-    case RiskMetric::kVar:
-      return {0.05, 1.0};
-    case RiskMetric::kNeutral:
-      break;
-  }
-  return {0.0, 0.0};
-}
-
-BetaRange valid_range(RiskMetric metric) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  switch (metric) {
-    case RiskMetric::kCvar:
-    case RiskMetric::kVar:
-      return {1e-6, 1.0};
-    case RiskMetric::kWang:
-    case RiskMetric::kNeutral:
-      break;
-  }
-  return {-kInf, kInf};
-}
-
-double neutral_beta(RiskMetric metric) {
-  switch (metric) {
-    case RiskMetric::kCvar:
-      return 1.0;
-    case RiskMetric::kVar:
-      return 0.5;
-    case RiskMetric::kWang:
-    case RiskMetric::kNeutral:
-      break;
-  }
-  return 0.0;
-}
-
-std::string sign_convention(RiskMetric metric) {
-  switch (metric) {
-    case RiskMetric::kWang:
-      return "wang: beta > 0 = risk-averse, beta < 0 = risk-seeking, 0 = neutral";
-    case RiskMetric::kCvar:
-      return "cvar: beta in (0, 1], smaller = more risk-averse, 1 = neutral";
-    case RiskMetric::kVar:
-      return "var: beta in (0, 1] is the quantile level, smaller = more averse";
-    case RiskMetric::kNeutral:
-      break;
-  }
-  return "neutral: beta has no effect on the value";
+  throw std::invalid_argument("risk metric without a row in the table");
 }
 
 double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }

@@ -2,12 +2,16 @@
 //
 // A metric is a distortion g_beta: [0, 1] -> [0, 1] of the quantile fractions; the risk value of
 // N sorted quantiles theta_(1) <= ... <= theta_(N) is sum_k (g(k / N) - g((k - 1) / N)) theta_(k).
-// Pure math, no LibTorch: see distortion_tensor.h for the batched version.
+// Pure math, no LibTorch: see distortion_tensor.h for the batched version. Everything a metric
+// is besides its formula (name, ranges, neutral beta, the betas a sweep reports, the sign
+// convention shown to users) is one row of one table (distortion.cc).
 #pragma once
 
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "dppo/util/enum_names.h"
 
 namespace dppo {
 
@@ -18,22 +22,36 @@ enum class RiskMetric {
   kVar,      // g(tau) = 1{tau >= beta}: the beta-quantile (value at risk); beta in (0, 1]
 };
 
+inline constexpr EnumNames<RiskMetric, 4> kRiskMetricNames{{{{RiskMetric::kNeutral, "neutral"},
+                                                             {RiskMetric::kWang, "wang"},
+                                                             {RiskMetric::kCvar, "cvar"},
+                                                             {RiskMetric::kVar, "var"}}}};
+
 struct BetaRange {
   double min;
   double max;
 };
 
-// "neutral", "wang", "cvar", "var"; throws std::invalid_argument naming the accepted names.
-RiskMetric parse_risk_metric(std::string_view name);
-std::string to_string(RiskMetric metric);
+struct RiskMetricInfo {
+  RiskMetric metric;
+  BetaRange training;  // the range the paper trains on (Wang [-1.5, 1.5], CVaR (0, 1])
+  BetaRange valid;     // the range beta may take at all
+  double neutral;      // the beta at which the metric is the mean (VaR: the median)
+  bool more_averse_when_larger;    // the direction of beta that is averse
+  std::vector<double> sweep_betas;  // what an evaluation reports by default
+  std::string sign_convention;      // one line for users
+};
+const RiskMetricInfo& risk_metric_info(RiskMetric metric);
 
-// The range the paper trains on (Wang [-1.5, 1.5], CVaR (0, 1]) and the range beta may take at all.
-BetaRange default_training_range(RiskMetric metric);
-BetaRange valid_range(RiskMetric metric);
-// The beta at which the metric equals the mean (VaR has none: the median is returned).
-double neutral_beta(RiskMetric metric);
-// One line for users: which direction of beta is averse.
-std::string sign_convention(RiskMetric metric);
+// Throws std::invalid_argument naming the accepted names.
+inline RiskMetric parse_risk_metric(std::string_view name) { return kRiskMetricNames.parse(name); }
+inline std::string to_string(RiskMetric metric) {
+  return std::string(kRiskMetricNames.name(metric));
+}
+inline BetaRange default_training_range(RiskMetric m) { return risk_metric_info(m).training; }
+inline BetaRange valid_range(RiskMetric m) { return risk_metric_info(m).valid; }
+inline double neutral_beta(RiskMetric m) { return risk_metric_info(m).neutral; }
+inline std::string sign_convention(RiskMetric m) { return risk_metric_info(m).sign_convention; }
 
 // g_beta(tau) for tau in [0, 1].
 double distort(RiskMetric metric, double beta, double tau);

@@ -1,7 +1,5 @@
 #include "dppo/runner/checkpoint.h"
 
-#include <ATen/CPUGeneratorImpl.h>
-
 #include <stdexcept>
 
 #include "dppo/config/config_file.h"
@@ -55,7 +53,6 @@ TrainingState read_state(torch::serialize::InputArchive& archive) {
   TrainingState state{read_tensor(archive, "iteration").item<int64_t>(),
                       read_tensor(archive, "total_steps").item<int64_t>(),
                       read_tensor(archive, "elapsed_seconds").item<double>(),
-                      read_tensor(archive, "learning_rate").item<double>(),
                       {}};
   torch::Tensor env_state;  // absent in checkpoints written before it existed
   if (archive.try_read("env_state", env_state)) {
@@ -68,22 +65,15 @@ TrainingState read_state(torch::serialize::InputArchive& archive) {
 }  // namespace
 
 void save_checkpoint(const std::filesystem::path& path, const TrainConfig& config,
-                     ActorCritic& policy, torch::optim::Optimizer& optimizer,
-                     const torch::Generator& generator, const TrainingState& state) {
+                     Algorithm& algorithm, const TrainingState& state) {
   torch::serialize::OutputArchive archive;
   archive.write("format_version", torch::tensor(kFormatVersion));
   archive.write("config", c10::IValue(to_toml(config)));
-  archive.write("shape", shape_tensor(policy->shape()));
-  torch::serialize::OutputArchive policy_archive, optimizer_archive;
-  policy->save(policy_archive);
-  optimizer.save(optimizer_archive);
-  archive.write("policy", policy_archive);
-  archive.write("optimizer", optimizer_archive);
-  archive.write("generator", generator.get_state());
+  archive.write("shape", shape_tensor(algorithm.policy()->shape()));
+  algorithm.save(archive);
   archive.write("iteration", torch::tensor(state.iteration));
   archive.write("total_steps", torch::tensor(state.total_steps));
   archive.write("elapsed_seconds", torch::tensor(state.elapsed_seconds, torch::kFloat64));
-  archive.write("learning_rate", torch::tensor(state.learning_rate, torch::kFloat64));
   archive.write("env_state",
                 torch::tensor(at::ArrayRef<int64_t>(state.env_state), torch::kLong).clone());
   // write beside, then rename over: readers see the old file or the new one, never half of one
@@ -93,22 +83,16 @@ void save_checkpoint(const std::filesystem::path& path, const TrainConfig& confi
   std::filesystem::rename(temporary, path);
 }
 
-TrainingState restore_checkpoint(const std::filesystem::path& path, ActorCritic& policy,
-                                 torch::optim::Optimizer& optimizer, torch::Generator& generator) {
+TrainingState restore_checkpoint(const std::filesystem::path& path, Algorithm& algorithm) {
   torch::serialize::InputArchive archive;
   open_archive(archive, path);
   const PolicyShape saved = shape_from(read_tensor(archive, "shape"));
-  const PolicyShape& current = policy->shape();
+  const PolicyShape& current = algorithm.policy()->shape();
   if (saved.num_obs != current.num_obs || saved.num_actions != current.num_actions ||
       saved.critic_outputs != current.critic_outputs) {
     throw std::runtime_error(path.string() + ": checkpoint shape does not match the config");
   }
-  torch::serialize::InputArchive policy_archive, optimizer_archive;
-  archive.read("policy", policy_archive);
-  archive.read("optimizer", optimizer_archive);
-  policy->load(policy_archive);
-  optimizer.load(optimizer_archive);
-  generator.set_state(read_tensor(archive, "generator"));
+  algorithm.load(archive);
   return read_state(archive);
 }
 

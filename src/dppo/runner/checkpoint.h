@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "dppo/algo/algorithm.h"
 #include "dppo/config/train_config.h"
 #include "dppo/nn/actor_critic.h"
 
@@ -18,17 +19,15 @@ struct TrainingState {
   int64_t iteration = 0;  // iterations completed
   int64_t total_steps = 0;
   double elapsed_seconds = 0;
-  double learning_rate = 0;
   std::vector<int64_t> env_state;  // the envs' curriculum (VecEnv::curriculum_state)
 };
 
+// The config, the algorithm's state (policy, optimiser, generator, schedules) and the runner's.
 void save_checkpoint(const std::filesystem::path& path, const TrainConfig& config,
-                     ActorCritic& policy, torch::optim::Optimizer& optimizer,
-                     const torch::Generator& generator, const TrainingState& state);
+                     Algorithm& algorithm, const TrainingState& state);
 
-// Restores policy weights, optimizer and generator in place; returns the saved state.
-TrainingState restore_checkpoint(const std::filesystem::path& path, ActorCritic& policy,
-                                 torch::optim::Optimizer& optimizer, torch::Generator& generator);
+// Restores the algorithm in place; returns the runner's saved state.
+TrainingState restore_checkpoint(const std::filesystem::path& path, Algorithm& algorithm);
 
 // A policy rebuilt from a checkpoint alone, with the config it was trained with.
 struct LoadedPolicy {

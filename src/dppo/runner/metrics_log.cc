@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dppo/util/json.h"
+
 namespace dppo {
 
 MetricsRow& MetricsRow::add(const std::string& key, double value) {
@@ -13,19 +15,9 @@ MetricsRow& MetricsRow::add(const std::string& key, double value) {
 }
 
 std::string MetricsRow::json() const {
-  std::ostringstream out;
-  out.precision(10);
-  out << "{";
-  for (size_t i = 0; i < fields_.size(); ++i) {
-    out << (i ? ", " : "") << '"' << fields_[i].first << "\": ";
-    if (std::isfinite(fields_[i].second)) {
-      out << fields_[i].second;
-    } else {
-      out << "null";
-    }
-  }
-  out << "}";
-  return out.str();
+  Json row = Json::object();
+  for (const auto& [key, value] : fields_) row[key] = value;  // non-finite values become null
+  return row.dump();
 }
 
 MetricsLog::MetricsLog(const std::filesystem::path& path, bool append) {

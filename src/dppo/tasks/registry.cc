@@ -12,18 +12,52 @@ namespace {
 struct TaskEntry {
   std::string name;
   std::unique_ptr<VecEnv> (*make)(const TrainConfig&, const TaskOptions&, int);
+  // the task's reward-shaping baseline, if it has any (nullptr: never)
+  std::optional<RewardShapingBaseline> (*shaping)(const TrainConfig&) = nullptr;
 };
+
+std::optional<RewardShapingBaseline> shaping_of_locomotion(const TrainConfig& config) {
+  return locomotion_shaping(config.locomotion.rewards);
+}
 
 const std::vector<TaskEntry>& tasks() {
   static const std::vector<TaskEntry> list = {
       {"risky_bridge", &make_risky_bridge},
-      {"locomotion_flat", &make_locomotion_flat},
-      {"locomotion_rough", &make_locomotion_rough},
+      {"locomotion_flat", &make_locomotion_flat, &shaping_of_locomotion},
+      {"locomotion_rough", &make_locomotion_rough, &shaping_of_locomotion},
+  };
+  return list;
+}
+
+// A task's config section: its keys and its checks.
+struct TaskSection {
+  std::vector<Field> (*fields)(TrainConfig&);
+  void (*validate)(const TrainConfig&);
+};
+
+const std::vector<TaskSection>& sections() {
+  static const std::vector<TaskSection> list = {
+      {[](TrainConfig& c) { return risky_bridge_fields(c.risky_bridge); },
+       [](const TrainConfig& c) { validate_risky_bridge(c.risky_bridge); }},
+      {[](TrainConfig& c) { return locomotion_fields(c.locomotion); },
+       [](const TrainConfig& c) { validate_locomotion(c.locomotion); }},
   };
   return list;
 }
 
 }  // namespace
+
+std::vector<Field> task_config_fields(TrainConfig& config) {
+  std::vector<Field> all;
+  for (const auto& section : sections()) {
+    for (auto& f : section.fields(config)) all.push_back(std::move(f));
+  }
+  return all;
+}
+
+void validate_task_configs(const TrainConfig& config) {
+  for (const auto& section : sections()) section.validate(config);
+}
 
 std::vector<std::string> task_names() {
   std::vector<std::string> names;
@@ -43,6 +77,11 @@ const TaskEntry& find_task(const std::string& name) {
 }  // namespace
 
 void check_task(const std::string& name) { find_task(name); }
+
+std::optional<RewardShapingBaseline> reward_shaping(const TrainConfig& config) {
+  const TaskEntry& task = find_task(config.task);
+  return task.shaping ? task.shaping(config) : std::nullopt;
+}
 
 std::unique_ptr<VecEnv> make_task(const TrainConfig& config, const TaskOptions& options,
                                   int num_envs) {

@@ -1,4 +1,5 @@
-// The list of tasks: one place that names every task and builds its batched environment.
+// The list of tasks: one place that names every task, builds its batched environment and lists
+// the config section each task declares in its folder.
 #pragma once
 
 #include <memory>
@@ -6,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "dppo/config/field.h"
 #include "dppo/config/train_config.h"
 #include "dppo/env/vec_env.h"
 
@@ -17,10 +19,23 @@ struct TaskOptions {
       beta;  // fixed beta for every env; otherwise sampled from the training range
 };
 
+// A reward-shaping baseline of the paper (PPO1, PPO2): a method of its own, reported at its betas.
+struct RewardShapingBaseline {
+  std::string name;
+  std::vector<double> sweep_betas;
+};
+
 std::vector<std::string> task_names();
 // Both throw std::invalid_argument naming the known tasks for an unknown name.
 void check_task(const std::string& name);
 std::unique_ptr<VecEnv> make_task(const TrainConfig& config, const TaskOptions& options,
                                   int num_envs);
+
+// The reward-shaping baseline a config's task trains with, if any.
+std::optional<RewardShapingBaseline> reward_shaping(const TrainConfig& config);
+
+// The keys of every task's config section, and the checks across each section's keys.
+std::vector<Field> task_config_fields(TrainConfig& config);
+void validate_task_configs(const TrainConfig& config);  // throws ConfigError
 
 }  // namespace dppo

@@ -5,7 +5,7 @@
 
 #include "dppo/viz/headless_gl.h"
 #include "dppo/viz/renderer.h"
-#include "dppo/viz/timeline.h"
+#include "dppo/eval/timeline.h"
 #include "dppo/viz/video_writer.h"
 
 namespace dppo::viz {

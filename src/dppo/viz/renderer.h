@@ -10,8 +10,8 @@
 #include <memory>
 #include <vector>
 
-#include "dppo/viz/play_session.h"
-#include "dppo/viz/teleop.h"
+#include "dppo/eval/play_session.h"
+#include "dppo/eval/teleop.h"
 
 namespace dppo::viz {
 

@@ -1,7 +1,7 @@
 // `dppo play`: a window (GLFW) on a play session, driven live by keyboard, mouse and gamepad.
 #pragma once
 
-#include "dppo/viz/play_session.h"
+#include "dppo/eval/play_session.h"
 
 namespace dppo::viz {
 

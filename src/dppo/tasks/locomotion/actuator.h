@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "dppo/config/locomotion_config.h"
+#include "dppo/tasks/locomotion/locomotion_config.h"
 #include "dppo/tasks/locomotion/robot.h"
 
 namespace dppo {

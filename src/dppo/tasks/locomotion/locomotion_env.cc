@@ -1,3 +1,7 @@
+// The env's step in order: actuation and physics, the command's heading, reward state (base,
+// contacts), reward terms under the penalty curriculum, schedules (commands, pushes), episode end
+// and observation. Each noun of the task lives in its own file: commands, contacts, curriculum,
+// domain_randomization, rewards, observation.
 #include "dppo/tasks/locomotion/locomotion_env.h"
 
 #include <algorithm>
@@ -5,6 +9,9 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+
+#include "dppo/tasks/locomotion/curriculum.h"
+#include "dppo/tasks/locomotion/domain_randomization.h"
 
 namespace dppo {
 
@@ -17,12 +24,6 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 double uniform(Rng& rng, double low, double high) {
   return std::uniform_real_distribution<double>(low, high)(rng);
 }
-double uniform(Rng& rng, const std::vector<double>& range) {
-  return uniform(rng, range[0], range[1]);
-}
-
-double wrap_angle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
-
 double yaw_of(const mjtNum* q) {  // quaternion w, x, y, z
   return std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
 }
@@ -58,21 +59,21 @@ void LocomotionEnv::restore_curriculum_state(std::span<const int64_t> state) {
 void LocomotionEnv::reset(Rng& rng) {
   if (started_) update_curriculum(rng);
   started_ = true;
-  const auto& models = world_->models;
-  model_ = models.size() == 1
-               ? models[0].get()
-               : models[1 + std::uniform_int_distribution<size_t>(0, models.size() - 2)(rng)].get();
+  model_ = pick_model(world_->models, rng);
   spawn(rng);
   resample_command(rng);
   actuator_->reset();
   steps_ = 0;
   actions_ = last_actions_ = torques_ = {};
-  air_time_ = {};
-  last_contact_ = {};
+  contacts_.reset();
   base_contact_ = unstable_ = false;
   lin_vel_error_sum_ = ang_vel_error_sum_ = 0;
   std::fill(term_sums_.begin(), term_sums_.end(), 0.0);
   for (int j = 0; j < kNumJoints; ++j) last_dof_vel_[j] = data_->qvel[6 + j];
+  observe_now(rng);
+}
+
+void LocomotionEnv::observe_now(Rng& rng) {
   write_observation(observation_input(), world_->scanned_field(), config_.noise,
                     world_->randomize ? &rng : nullptr, obs_);
 }
@@ -106,49 +107,22 @@ void LocomotionEnv::spawn(Rng& rng) {
   q[2] = origin_[2] + 0.6;
   q[3] = std::cos(0.5 * yaw), q[4] = 0, q[5] = 0, q[6] = std::sin(0.5 * yaw);
   const auto& pose = default_joint_angles();
-  const bool randomize = world_->randomize;
-  for (int j = 0; j < kNumJoints; ++j) {
-    q[7 + j] = pose[j] * (randomize ? uniform(rng, 0.5, 1.5) : 1.0);
-  }
-  if (randomize) {
-    for (int k = 0; k < 6; ++k) data_->qvel[k] = uniform(rng, -0.5, 0.5);
-  }
+  for (int j = 0; j < kNumJoints; ++j) q[7 + j] = pose[j];
+  if (world_->randomize) randomize_initial_state(data_.get(), rng);
   mj_forward(model_, data_.get());
 }
 
 void LocomotionEnv::resample_command(Rng& rng) {
-  const auto& c = config_.commands;
-  const auto& range = world_->beta_range;
-  beta_ = world_->options.beta ? *world_->options.beta : uniform(rng, range.min, range.max);
-  if (world_->options.evaluation) {
-    command_ = {c.eval_lin_vel_x, 0.0, 0.0};
-    heading_command_ = false;
-    return;
-  }
-  command_[0] = uniform(rng, c.lin_vel_x);
-  command_[1] = uniform(rng, c.lin_vel_y);
-  if (std::hypot(command_[0], command_[1]) <= c.min_speed) command_[0] = command_[1] = 0.0;
-  heading_ = uniform(rng, c.heading);
-  heading_command_ = true;
+  command_.resample(config_.commands, world_->beta_range, world_->options.beta,
+                    world_->options.evaluation, rng);
 }
 
-void LocomotionEnv::set_command(double vx, double vy, double yaw_rate) {
-  command_ = {vx, vy, yaw_rate};
-  heading_command_ = false;
-}
-
-// legged_gym's terrain curriculum: up after walking half a tile, down after walking less than
-// half the commanded distance, a random level after solving the hardest one
 void LocomotionEnv::update_curriculum(Rng& rng) {
   if (!world_->terrain || world_->options.evaluation || !config_.terrain.curriculum) return;
-  const int rows = world_->terrain->rows;
   const double walked = std::hypot(data_->qpos[0] - origin_[0], data_->qpos[1] - origin_[1]);
-  const bool up = walked > 0.5 * world_->terrain->tile_length;
-  const bool down =
-      !up && walked < 0.5 * std::hypot(command_[0], command_[1]) * config_.episode_length;
-  level_ += static_cast<int>(up) - static_cast<int>(down);
-  if (level_ >= rows) level_ = std::uniform_int_distribution<int>(0, rows - 1)(rng);
-  level_ = std::max(level_, 0);
+  const double commanded = std::hypot(command_.velocity[0], command_.velocity[1]);
+  level_ = next_terrain_level(level_, world_->terrain->rows, walked, commanded,
+                              world_->terrain->tile_length, config_.episode_length, rng);
 }
 
 void LocomotionEnv::simulate(const float* action) {
@@ -180,46 +154,6 @@ void LocomotionEnv::simulate(const float* action) {
   }
 }
 
-// Contacts with the terrain at the last sim step: base contact ends the episode, thigh and shank
-// contacts cost by impact force, feet update their air time.
-void LocomotionEnv::read_contacts(RewardState& state) {
-  const RobotIndex& index = world_->index;
-  const auto& rewards = config_.rewards;
-  std::array<bool, kNumFeet> contact{};
-  state.collision_cost = 0;
-  for (int i = 0; i < data_->ncon; ++i) {
-    const mjContact& c = data_->contact[i];
-    const int robot_geom = index.kind[c.geom1] == GeomKind::kTerrain ? c.geom2 : c.geom1;
-    mjtNum force[6];
-    mj_contactForce(model_, data_.get(), i, force);
-    switch (index.kind[robot_geom]) {
-      case GeomKind::kBase:
-        base_contact_ = true;
-        break;
-      case GeomKind::kPenalized: {
-        const double f = std::sqrt(force[0] * force[0] + force[1] * force[1] + force[2] * force[2]);
-        if (f > 0.1) {
-          state.collision_cost +=
-              std::min(1.0 + f / rewards.collision_force, rewards.collision_max);
-        }
-        break;
-      }
-      case GeomKind::kFoot:
-        if (force[0] > 1.0) contact[index.foot_of[robot_geom]] = true;
-        break;
-      default:
-        break;
-    }
-  }
-  for (int f = 0; f < kNumFeet; ++f) {
-    const bool filtered = contact[f] || last_contact_[f];
-    last_contact_[f] = contact[f];
-    air_time_[f] += world_->policy_dt;
-    state.touchdown_air_time[f] = filtered && air_time_[f] > world_->policy_dt ? air_time_[f] : 0.0;
-    if (filtered) air_time_[f] = 0.0;
-  }
-}
-
 void LocomotionEnv::fill_base_state(RewardState& state) const {
   const mjData* d = data_.get();
   mjtNum rotation[9], world_gravity[3] = {0, 0, -1}, v[3];
@@ -229,7 +163,7 @@ void LocomotionEnv::fill_base_state(RewardState& state) const {
   for (int k = 0; k < 3; ++k) state.ang_vel[k] = d->qvel[3 + k];  // already in the base frame
   mju_mulMatTVec(v, rotation, world_gravity, 3, 3);
   for (int k = 0; k < 3; ++k) state.gravity[k] = v[k];
-  state.command = command_;
+  state.command = command_.velocity;
 }
 
 ObservationInput LocomotionEnv::observation_input() const {
@@ -237,7 +171,7 @@ ObservationInput LocomotionEnv::observation_input() const {
   fill_base_state(base);
   ObservationInput in;
   in.lin_vel = base.lin_vel, in.ang_vel = base.ang_vel, in.gravity = base.gravity;
-  in.command = command_;
+  in.command = command_.velocity;
   const auto& pose = default_joint_angles();
   for (int j = 0; j < kNumJoints; ++j) {
     in.joint_offset[j] = data_->qpos[7 + j] - pose[j];
@@ -246,7 +180,7 @@ ObservationInput LocomotionEnv::observation_input() const {
   in.actions = actions_;
   for (int k = 0; k < 3; ++k) in.base_position[k] = data_->qpos[k];
   in.yaw = yaw_of(data_->qpos + 3);
-  in.beta = beta_;
+  in.beta = command_.beta;
   return in;
 }
 
@@ -262,7 +196,8 @@ RewardState LocomotionEnv::reward_state() {
     state.torques[j] = torques_[j];
   }
   last_dof_vel_ = state.dof_vel;
-  read_contacts(state);
+  base_contact_ |= contacts_.read(model_, data_.get(), world_->index, config_.rewards,
+                                  world_->policy_dt, state);
   return state;
 }
 
@@ -270,16 +205,14 @@ RewardState LocomotionEnv::reward_state() {
 // sums, and the reward they combine into.
 double LocomotionEnv::reward(const RewardState& state) {
   const auto& rc = config_.rewards;
-  const double ramp =
-      std::min(1.0, static_cast<double>(lifetime_steps_) / std::max(1, rc.penalty_steps));
-  const double curriculum = rc.penalty_start + (1.0 - rc.penalty_start) * ramp;
+  const double curriculum = penalty_factor(rc, lifetime_steps_);
   const auto& terms = world_->terms;
   for (size_t k = 0; k < terms.size(); ++k) {
     term_values_[k] =
         terms[k].scale * terms[k].function(state, rc) * (terms[k].curriculum ? curriculum : 1.0);
     term_sums_[k] += term_values_[k];
   }
-  return combine_rewards(terms, term_values_, rc, beta_);
+  return combine_rewards(terms, term_values_, rc, command_.beta);
 }
 
 // New commands and beta, and pushes, on their schedules (training only).
@@ -290,10 +223,7 @@ void LocomotionEnv::run_schedules(Rng& rng) {
   }
   const auto& dr = config_.domain_rand;
   const long push_every = std::max(1L, std::lround(dr.push_interval / world_->policy_dt));
-  if (world_->randomize && dr.push && steps_ % push_every == 0) {
-    data_->qvel[0] = uniform(rng, -dr.push_velocity, dr.push_velocity);
-    data_->qvel[1] = uniform(rng, -dr.push_velocity, dr.push_velocity);
-  }
+  if (world_->randomize && dr.push && steps_ % push_every == 0) push_robot(data_.get(), dr, rng);
 }
 
 bool LocomotionEnv::outside_terrain() const {
@@ -311,17 +241,13 @@ Env::StepResult LocomotionEnv::step(const float* action, Rng& rng) {
   profile_.physics_s += seconds_since(start);
   ++steps_, ++lifetime_steps_, ++profile_.steps;
 
-  // a heading command becomes a yaw rate
-  if (heading_command_) {
-    const auto& c = config_.commands;
-    const double error = wrap_angle(heading_ - yaw_of(data_->qpos + 3));
-    command_[2] = std::clamp(c.heading_gain * error, -c.max_yaw_rate, c.max_yaw_rate);
-  }
+  command_.follow_heading(yaw_of(data_->qpos + 3), config_.commands);
   const RewardState state = reward_state();
   StepResult result;
   result.reward = static_cast<float>(reward(state));
-  lin_vel_error_sum_ += std::hypot(command_[0] - state.lin_vel[0], command_[1] - state.lin_vel[1]);
-  ang_vel_error_sum_ += std::abs(command_[2] - state.ang_vel[2]);
+  const auto& command = command_.velocity;
+  lin_vel_error_sum_ += std::hypot(command[0] - state.lin_vel[0], command[1] - state.lin_vel[1]);
+  ang_vel_error_sum_ += std::abs(command[2] - state.ang_vel[2]);
   run_schedules(rng);
 
   // leaving the terrain is a timeout: nothing the robot did wrong
@@ -329,8 +255,7 @@ Env::StepResult LocomotionEnv::step(const float* action, Rng& rng) {
   result.timed_out = steps_ >= world_->max_steps || outside_terrain();
   if (!unstable_) {
     const auto observe_start = std::chrono::steady_clock::now();
-    write_observation(observation_input(), world_->scanned_field(), config_.noise,
-                      world_->randomize ? &rng : nullptr, obs_);
+    observe_now(rng);
     profile_.observation_s += seconds_since(observe_start);
   }
   profile_.total_s += seconds_since(start);

@@ -11,6 +11,8 @@
 #include "dppo/config/train_config.h"
 #include "dppo/env/vec_env.h"
 #include "dppo/tasks/locomotion/actuator.h"
+#include "dppo/tasks/locomotion/commands.h"
+#include "dppo/tasks/locomotion/contacts.h"
 #include "dppo/tasks/locomotion/observation.h"
 #include "dppo/tasks/locomotion/rewards.h"
 #include "dppo/tasks/registry.h"
@@ -76,10 +78,10 @@ class LocomotionEnv final : public Env {
   const mjModel* model() const { return model_; }
   const mjData* data() const { return data_.get(); }
   mjData* data() { return data_.get(); }  // e.g. to move the robot in a viewer
-  void set_command(double vx, double vy, double yaw_rate);
-  void set_beta(double beta) { beta_ = beta; }
+  void set_command(double vx, double vy, double yaw_rate) { command_.set(vx, vy, yaw_rate); }
+  void set_beta(double beta) { command_.beta = beta; }
   void set_spawn(std::optional<SpawnPose> pose) { spawn_pose_ = pose; }
-  double beta() const { return beta_; }
+  double beta() const { return command_.beta; }
   int terrain_level() const { return level_; }
   const StepProfile& profile() const { return profile_; }
 
@@ -87,12 +89,12 @@ class LocomotionEnv final : public Env {
   void spawn(Rng& rng);
   void resample_command(Rng& rng);
   void simulate(const float* action);
-  void read_contacts(RewardState& state);
   RewardState reward_state();
   double reward(const RewardState& state);
   void run_schedules(Rng& rng);
   bool outside_terrain() const;
   void update_curriculum(Rng& rng);
+  void observe_now(Rng& rng);
   ObservationInput observation_input() const;
   void fill_base_state(RewardState& state) const;
 
@@ -105,10 +107,7 @@ class LocomotionEnv final : public Env {
   std::vector<float> obs_;
 
   // command, risk and episode state
-  std::array<double, 3> command_{};  // vx, vy, yaw rate
-  double heading_ = 0;
-  bool heading_command_ = true;
-  double beta_ = 0;
+  RobotCommand command_;
   int level_ = 0, column_ = 0;
   std::array<double, 3> origin_{};
   std::optional<SpawnPose> spawn_pose_;
@@ -116,8 +115,7 @@ class LocomotionEnv final : public Env {
   int64_t lifetime_steps_ = 0;  // drives the penalty curriculum
   bool started_ = false;
   std::array<double, kNumJoints> actions_{}, last_actions_{}, last_dof_vel_{}, torques_{};
-  std::array<double, kNumFeet> air_time_{};
-  std::array<bool, kNumFeet> last_contact_{};
+  ContactTracker contacts_;
   bool base_contact_ = false, unstable_ = false;
   double lin_vel_error_sum_ = 0, ang_vel_error_sum_ = 0;
   std::vector<double> term_sums_, term_values_;

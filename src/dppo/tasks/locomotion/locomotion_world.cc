@@ -2,28 +2,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dppo/tasks/locomotion/domain_randomization.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
 
 namespace dppo {
-
-namespace {
-
-// Copies of the model whose terrain friction and base mass are drawn from the configured ranges
-// (legged_gym also buckets friction); envs pick one at reset.
-void add_randomized_models(LocomotionWorld& world, uint64_t seed) {
-  const auto& dr = world.config.domain_rand;
-  Rng rng(mix_seed(seed, 0x6d6f64656cULL));
-  for (int k = 0; k < dr.model_buckets; ++k) {
-    MjModelPtr copy(mj_copyModel(nullptr, world.models[0].get()));
-    copy->geom_friction[3 * world.index.terrain_geom] =
-        std::uniform_real_distribution<double>(dr.friction[0], dr.friction[1])(rng);
-    copy->body_mass[world.index.base_body] +=
-        std::uniform_real_distribution<double>(dr.added_mass[0], dr.added_mass[1])(rng);
-    world.models.push_back(std::move(copy));
-  }
-}
-
-}  // namespace
 
 std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& config,
                                                              const TaskOptions& options,
@@ -42,7 +24,7 @@ std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& 
   auto world = std::make_shared<LocomotionWorld>();
   world->config = config.locomotion;
   world->options = options;
-  world->beta_range = beta_range(config);
+  world->beta_range = config.risk.range();
   world->terrain = std::move(terrain);
   world->height_scan = height_scan;
   world->models.push_back(
@@ -50,7 +32,9 @@ std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& 
   world->index = index_robot(world->models[0].get());
   // evaluation is deterministic unless eval_randomize keeps training's randomisation
   world->randomize = !options.evaluation || config.locomotion.eval_randomize;
-  if (world->randomize) add_randomized_models(*world, config.seed);
+  if (world->randomize) {
+    add_randomized_models(world->models, world->index, config.locomotion.domain_rand, config.seed);
+  }
   const auto& control = config.locomotion.control;
   world->policy_dt = control.sim_dt * control.decimation;
   world->terms = reward_terms(config.locomotion.rewards, world->policy_dt);
@@ -67,6 +51,7 @@ EnvSpec locomotion_spec(const LocomotionWorld& world) {
   spec.episode_metrics = {"terrain_level", "lin_vel_error", "ang_vel_error", "base_contact",
                           "unstable"};
   for (const auto& term : world.terms) spec.episode_metrics.push_back("reward/" + term.name);
+  spec.report_columns = {{"lin_vel_error", "lin_vel_error"}};  // falls: early terminations
   return spec;
 }
 

@@ -5,7 +5,7 @@
 #include <array>
 #include <span>
 
-#include "dppo/config/locomotion_config.h"
+#include "dppo/tasks/locomotion/locomotion_config.h"
 #include "dppo/env/vec_env.h"
 #include "dppo/tasks/locomotion/robot.h"
 #include "dppo/tasks/locomotion/terrain.h"

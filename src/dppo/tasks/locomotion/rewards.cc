@@ -94,10 +94,22 @@ std::vector<std::string> reward_term_names() {
   return names;
 }
 
+std::optional<RewardShapingBaseline> locomotion_shaping(const RewardsConfig& config) {
+  switch (config.shaping) {
+    case RewardShaping::kPpo1:
+      return RewardShapingBaseline{"ppo1", {0.0, 0.5, 1.0, 1.5, 2.0}};
+    case RewardShaping::kPpo2:
+      return RewardShapingBaseline{"ppo2", {-0.25, -0.125, 0.0, 0.125, 0.25}};
+    case RewardShaping::kNone:
+      break;
+  }
+  return std::nullopt;
+}
+
 double combine_rewards(const std::vector<RewardTerm>& terms, const std::vector<double>& values,
                        const RewardsConfig& config, double beta) {
   double total = 0;
-  if (config.shaping == "ppo2") {
+  if (config.shaping == RewardShaping::kPpo2) {
     // the terms are a uniform mixture of Diracs; its Wang-distorted mean, times the count so
     // that beta = 0 gives the plain sum
     std::vector<double> sorted = values;
@@ -108,7 +120,7 @@ double combine_rewards(const std::vector<RewardTerm>& terms, const std::vector<d
     total *= static_cast<double>(sorted.size());
   } else {
     for (size_t k = 0; k < terms.size(); ++k) {
-      const bool scaled = config.shaping == "ppo1" && terms[k].name == "tracking_lin_vel";
+      const bool scaled = config.shaping == RewardShaping::kPpo1 && terms[k].name == "tracking_lin_vel";
       total += scaled ? beta * values[k] : values[k];
     }
   }

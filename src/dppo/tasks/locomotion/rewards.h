@@ -7,8 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "dppo/config/locomotion_config.h"
+#include "dppo/tasks/locomotion/locomotion_config.h"
 #include "dppo/tasks/locomotion/robot.h"
+#include "dppo/tasks/registry.h"
 
 namespace dppo {
 
@@ -41,5 +42,8 @@ std::vector<std::string> reward_term_names();
 // clipped at 0 when only_positive.
 double combine_rewards(const std::vector<RewardTerm>& terms, const std::vector<double>& values,
                        const RewardsConfig& config, double beta);
+
+// The paper's reward-shaping baseline of this config (PPO1 betas 0..2, PPO2 -0.25..0.25), if any.
+std::optional<RewardShapingBaseline> locomotion_shaping(const RewardsConfig& config);
 
 }  // namespace dppo

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "dppo/config/locomotion_config.h"
+#include "dppo/tasks/locomotion/locomotion_config.h"
 #include "dppo/env/mujoco_handles.h"
 #include "dppo/tasks/locomotion/terrain.h"
 

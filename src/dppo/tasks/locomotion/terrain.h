@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "dppo/config/locomotion_config.h"
+#include "dppo/tasks/locomotion/locomotion_config.h"
 
 namespace dppo {
 

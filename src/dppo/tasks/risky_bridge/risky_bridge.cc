@@ -5,7 +5,9 @@
 
 namespace dppo {
 
-EnvSpec RiskyBridgeEnv::spec() { return {3, 2, 2, {"took_bridge", "fell", "reached_goal"}}; }
+EnvSpec RiskyBridgeEnv::spec() {
+  return {3, 2, 2, {"took_bridge", "fell", "reached_goal"}, "fell", {{"took_bridge", "bridge_rate"}}};
+}
 
 RiskyBridgeEnv::RiskyBridgeEnv(const RiskyBridgeConfig& config, BetaRange beta_range,
                                const TaskOptions& options)
@@ -93,7 +95,7 @@ void RiskyBridgeEnv::episode_metrics(double* out) const {
 
 std::unique_ptr<VecEnv> make_risky_bridge(const TrainConfig& config, const TaskOptions& options,
                                           int num_envs) {
-  const BetaRange range = beta_range(config);
+  const BetaRange range = config.risk.range();
   const auto& task = config.risky_bridge;
   return std::make_unique<EnvPool>(
       RiskyBridgeEnv::spec(),

@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "dppo/tasks/locomotion/locomotion_env.h"
-#include "dppo/viz/scenes.h"
-#include "dppo/viz/teleop.h"
+#include "dppo/tasks/locomotion/scenes.h"
+#include "dppo/eval/teleop.h"
 
-namespace dppo::viz {
+namespace dppo {
 
 struct PolicyInfo {
   std::string checkpoint, task, algorithm;
@@ -84,4 +84,4 @@ inline int view_robots(const ViewOptions& options) {
 // < 0 seeking, 0 neutral; it colours the robots.
 double risk_aversion(RiskMetric metric, double beta);
 
-}  // namespace dppo::viz
+}  // namespace dppo

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "dppo/config/locomotion_config.h"
+#include "dppo/tasks/locomotion/locomotion_config.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
 #include "dppo/tasks/locomotion/terrain.h"
 
-namespace dppo::viz {
+namespace dppo {
 
 struct PlayScene {
   std::string name;
@@ -32,4 +32,4 @@ std::string scene_help();
 // Start poses of `robots` robots side by side (along y, `spacing` m apart) around `start`.
 std::vector<SpawnPose> side_by_side(const SpawnPose& start, int robots, double spacing);
 
-}  // namespace dppo::viz
+}  // namespace dppo

@@ -1,9 +1,9 @@
-#include "dppo/viz/teleop.h"
+#include "dppo/eval/teleop.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace dppo::viz {
+namespace dppo {
 
 namespace {
 
@@ -105,4 +105,4 @@ std::string key_help() {
          "stick turns, bumpers change beta, A resets, Start pauses.";
 }
 
-}  // namespace dppo::viz
+}  // namespace dppo

@@ -1,4 +1,4 @@
-#include "dppo/viz/play_session.h"
+#include "dppo/eval/play_session.h"
 
 #include <torch/torch.h>
 
@@ -9,7 +9,7 @@
 #include "dppo/eval/risk_sweep.h"
 #include "dppo/runner/checkpoint.h"
 
-namespace dppo::viz {
+namespace dppo {
 
 struct PlaySession::Impl {
   LoadedPolicy loaded;
@@ -58,7 +58,7 @@ PlaySession::PlaySession(const SessionOptions& options) : impl_(std::make_unique
   config.locomotion.episode_length = 1e6;  // the operator decides when an episode ends
   TaskOptions task;
   task.evaluation = true;
-  task.beta = neutral_beta(risk_metric(config));
+  task.beta = neutral_beta(config.risk.metric);
   auto world = make_locomotion_world(config, task, s.scene.terrain, scanning);
   s.starts = side_by_side(s.scene.start, options.robots, options.spacing);
   if (!options.start_offsets.empty()) {
@@ -76,7 +76,7 @@ PlaySession::PlaySession(const SessionOptions& options) : impl_(std::make_unique
   s.hold_steps = std::max(1, static_cast<int>(options.fallen_hold / world->policy_dt));
   s.rng = Rng(options.seed);
   s.info = {options.checkpoint,       config.task,         algorithm_name(config),
-            s.loaded.state.iteration, risk_metric(config), beta_range(config)};
+            s.loaded.state.iteration, config.risk.metric, config.risk.range()};
   s.loaded.policy->eval();
   reset();
 }
@@ -169,4 +169,4 @@ double risk_aversion(RiskMetric metric, double beta) {
   return std::clamp(2.0 * (distort(metric, beta, 0.5) - 0.5), -1.0, 1.0);
 }
 
-}  // namespace dppo::viz
+}  // namespace dppo

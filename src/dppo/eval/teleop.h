@@ -8,7 +8,7 @@
 
 #include "dppo/risk/distortion.h"
 
-namespace dppo::viz {
+namespace dppo {
 
 enum class Key {
   kForward,    // vx up (W, Up)
@@ -60,4 +60,4 @@ TeleopState apply_gamepad(TeleopState state, const GamepadInput& pad, const Game
 // One line per key binding, for --help and the overlay.
 std::string key_help();
 
-}  // namespace dppo::viz
+}  // namespace dppo

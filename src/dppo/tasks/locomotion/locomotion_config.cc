@@ -1,6 +1,21 @@
-#include "dppo/config/config_fields.h"
+#include "dppo/tasks/locomotion/locomotion_config.h"
+
+#include "dppo/tasks/locomotion/terrain.h"
 
 namespace dppo {
+
+namespace {
+
+// "" (the proportions decide) or one terrain type for every column
+std::vector<std::string> terrain_type_choices() {
+  std::vector<std::string> names = {""};
+  for (int k = 0; k <= static_cast<int>(TerrainType::kStep); ++k) {
+    names.push_back(terrain_type_name(static_cast<TerrainType>(k)));
+  }
+  return names;
+}
+
+}  // namespace
 
 std::vector<Field> locomotion_fields(LocomotionConfig& c) {
   auto& t = c.terrain;
@@ -37,8 +52,7 @@ std::vector<Field> locomotion_fields(LocomotionConfig& c) {
        "one type for every column (overrides proportions); '' = proportions",
        -kInf,
        kInf,
-       {"", "smooth_slope", "rough_slope", "stairs_up", "stairs_down", "discrete",
-        "stepping_stones", "gaps", "flat", "step"}},
+       terrain_type_choices()},
       {"locomotion.terrain.step_height", &t.step_height, "m, height of the 'step' type", -2, 2},
       {"locomotion.terrain.curriculum", &t.curriculum, "move robots between levels by distance"},
       {"locomotion.terrain.max_init_level", &t.max_init_level, "robots start on levels 0..this", 0,
@@ -95,12 +109,9 @@ std::vector<Field> locomotion_fields(LocomotionConfig& c) {
        "curriculum: initial factor of the torque / joint motion penalties", 0, 1},
       {"locomotion.rewards.penalty_steps", &r.penalty_steps,
        "curriculum: policy steps per env until the penalties reach full scale", 0, 1e9},
-      {"locomotion.rewards.shaping",
-       &r.shaping,
-       "reward-shaping baseline: none | ppo1 (tracking x beta) | ppo2 (Wang over the terms)",
-       -kInf,
-       kInf,
-       {"none", "ppo1", "ppo2"}},
+      choice_field("locomotion.rewards.shaping", &r.shaping, kRewardShapingNames,
+                   "reward-shaping baseline: none | ppo1 (tracking x beta) | ppo2 (Wang over the "
+                   "terms)"),
       {"locomotion.noise.enabled", &n.enabled, "observation noise while training"},
       {"locomotion.noise.level", &n.level, "factor on every noise scale", 0, 100},
       {"locomotion.noise.lin_vel", &n.lin_vel, "m/s", 0, 100},
@@ -118,6 +129,36 @@ std::vector<Field> locomotion_fields(LocomotionConfig& c) {
       {"locomotion.domain_rand.push_interval", &dr.push_interval, "s between pushes", 0.02, 1e6},
       {"locomotion.domain_rand.push_velocity", &dr.push_velocity, "m/s, largest xy kick", 0, 100},
   };
+}
+
+namespace {
+
+void check_range_pair(const std::vector<double>& range, const std::string& key) {
+  if (range.size() != 2 || range[0] > range[1]) {
+    throw ConfigError("config: key '" + key + "': expected [min, max] with min <= max");
+  }
+}
+
+}  // namespace
+
+void validate_locomotion(const LocomotionConfig& c) {
+  check_range_pair(c.commands.lin_vel_x, "locomotion.commands.lin_vel_x");
+  check_range_pair(c.commands.lin_vel_y, "locomotion.commands.lin_vel_y");
+  check_range_pair(c.commands.heading, "locomotion.commands.heading");
+  check_range_pair(c.domain_rand.friction, "locomotion.domain_rand.friction");
+  check_range_pair(c.domain_rand.added_mass, "locomotion.domain_rand.added_mass");
+  double total = 0;
+  for (double p : c.terrain.proportions) total += p;
+  if (c.terrain.proportions.size() != 8 || total <= 0) {
+    throw ConfigError(
+        "config: key 'locomotion.terrain.proportions': expected 8 non-negative shares with a "
+        "positive sum");
+  }
+  if (c.control.actuator == "network" && c.control.actuator_network.empty()) {
+    throw ConfigError(
+        "config: key 'locomotion.control.actuator_network': required when "
+        "locomotion.control.actuator = network");
+  }
 }
 
 }  // namespace dppo

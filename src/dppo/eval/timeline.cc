@@ -1,4 +1,4 @@
-#include "dppo/viz/timeline.h"
+#include "dppo/eval/timeline.h"
 
 #include <toml++/toml.h>
 
@@ -9,7 +9,7 @@
 
 #include "dppo/config/config_file.h"
 
-namespace dppo::viz {
+namespace dppo {
 
 namespace {
 
@@ -149,4 +149,4 @@ TeleopState apply_events(const Timeline& timeline, double from, double to, Teleo
   return s;
 }
 
-}  // namespace dppo::viz
+}  // namespace dppo

@@ -1,10 +1,13 @@
-// Configuration of the quadruped locomotion task, grouped like legged_gym (terrain, commands,
-// rewards, noise, domain randomisation, control). Defaults are legged_gym's ANYmal C rough setup
-// (docs FACTS.md section 3) unless a comment says otherwise.
+// Configuration of the quadruped locomotion task ("locomotion.*"), grouped like legged_gym
+// (terrain, commands, rewards, noise, domain randomisation, control), its keys and their checks.
+// Defaults are legged_gym's ANYmal C rough setup (docs FACTS.md section 3) unless a comment says
+// otherwise.
 #pragma once
 
 #include <string>
 #include <vector>
+
+#include "dppo/config/field.h"
 
 namespace dppo {
 
@@ -63,6 +66,14 @@ struct RewardScales {
   double alive = 1.0;       // the paper's alive reward (its scale is ours)
 };
 
+// The paper's reward-shaping baselines: none | ppo1 (tracking_lin_vel x beta, beta in [0, 2]) |
+// ppo2 (the terms as Diracs, Wang-distorted mean, beta in [-0.25, 0.25])
+enum class RewardShaping { kNone, kPpo1, kPpo2 };
+inline constexpr EnumNames<RewardShaping, 3> kRewardShapingNames{{{{RewardShaping::kNone, "none"},
+                                                                   {RewardShaping::kPpo1, "ppo1"},
+                                                                   {RewardShaping::kPpo2,
+                                                                    "ppo2"}}}};
+
 struct RewardsConfig {
   RewardScales scales;
   double tracking_sigma = 0.25;       // tracking reward exp(-error^2 / sigma)
@@ -75,9 +86,7 @@ struct RewardsConfig {
   // grows linearly from penalty_start x to 1 x over penalty_steps policy steps of each env
   double penalty_start = 0.25;
   int penalty_steps = 24000;  // 1000 iterations of 24 steps
-  // reward-shaping baselines of the paper: none | ppo1 (tracking_lin_vel x beta, beta in [0, 2])
-  // | ppo2 (terms as Diracs, Wang-distorted mean, beta in [-0.25, 0.25])
-  std::string shaping = "none";
+  RewardShaping shaping = RewardShaping::kNone;
 };
 
 struct NoiseConfig {
@@ -113,5 +122,9 @@ struct LocomotionConfig {
   // protocol, the default, has none: on flat ground every robot then walks the same trajectory)
   bool eval_randomize = false;
 };
+
+// The keys "locomotion.*" and the checks across them (throw ConfigError naming the key).
+std::vector<Field> locomotion_fields(LocomotionConfig& c);
+void validate_locomotion(const LocomotionConfig& c);
 
 }  // namespace dppo

@@ -1,4 +1,4 @@
-#include "dppo/viz/step_up.h"
+#include "dppo/eval/step_up.h"
 
 #include <cmath>
 #include <cstdio>
@@ -6,8 +6,9 @@
 #include <sstream>
 
 #include "dppo/eval/risk_sweep.h"
+#include "dppo/util/json.h"
 
-namespace dppo::viz {
+namespace dppo {
 
 namespace {
 
@@ -103,16 +104,17 @@ std::string format_step_up(const std::vector<StepUpRow>& rows) {
 }
 
 std::string step_up_json(const std::vector<StepUpRow>& rows) {
-  std::ostringstream out;
-  out << "[\n";
-  for (size_t k = 0; k < rows.size(); ++k) {
-    const auto& r = rows[k];
-    out << "  {\"step_height\": " << r.height << ", \"beta\": " << r.beta
-        << ", \"trials\": " << r.trials << ", \"refusal\": " << r.refusal
-        << ", \"failure\": " << r.failure << ", \"success\": " << r.success
-        << ", \"fell\": " << r.fell << "}" << (k + 1 < rows.size() ? "," : "") << "\n";
+  Json all = Json::array();
+  for (const auto& r : rows) {
+    all.push_back({{"step_height", r.height},
+                   {"beta", r.beta},
+                   {"trials", r.trials},
+                   {"refusal", r.refusal},
+                   {"failure", r.failure},
+                   {"success", r.success},
+                   {"fell", r.fell}});
   }
-  return out.str() + "]\n";
+  return json_text(all);
 }
 
-}  // namespace dppo::viz
+}  // namespace dppo

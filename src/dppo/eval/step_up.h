@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "dppo/viz/play_session.h"
+#include "dppo/eval/play_session.h"
 
-namespace dppo::viz {
+namespace dppo {
 
 struct StepUpOptions {
   std::string checkpoint;
@@ -32,4 +32,4 @@ std::vector<StepUpRow> step_up_experiment(const StepUpOptions& options);
 std::string format_step_up(const std::vector<StepUpRow>& rows);
 std::string step_up_json(const std::vector<StepUpRow>& rows);
 
-}  // namespace dppo::viz
+}  // namespace dppo

@@ -1,10 +1,10 @@
-#include "dppo/viz/scenes.h"
+#include "dppo/tasks/locomotion/scenes.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace dppo::viz {
+namespace dppo {
 
 namespace {
 
@@ -119,4 +119,4 @@ std::vector<SpawnPose> side_by_side(const SpawnPose& start, int robots, double s
   return poses;
 }
 
-}  // namespace dppo::viz
+}  // namespace dppo

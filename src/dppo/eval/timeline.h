@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "dppo/viz/teleop.h"
+#include "dppo/eval/teleop.h"
 
-namespace dppo::viz {
+namespace dppo {
 
 struct TimelineEvent {
   double t = 0;
@@ -41,4 +41,4 @@ void check_timeline(const Timeline& timeline, int robots, const TeleopLimits& li
 // The state after the events with from <= t < to.
 TeleopState apply_events(const Timeline& timeline, double from, double to, TeleopState state);
 
-}  // namespace dppo::viz
+}  // namespace dppo

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The risky_bridge recipe over seeds: DPPO-Wang (configs/risky_bridge_wang.toml, not tuned per
+# seed) trained on seeds 1..N with one thread each, two at a time, each evaluated over 2000
+# episodes per beta and checked against the target. Resumable: a trained seed is not trained
+# again, an evaluated one not evaluated again. Results (tables, trimmed metrics) go to
+# results/risky_bridge_seeds/.
+#   experiments/risky_bridge_seeds.sh [SEEDS] [RUN_DIR]     (default 10, runs/risky_bridge_seeds)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seeds="${1:-10}"
+runs="${2:-runs/risky_bridge_seeds}"
+results=results/risky_bridge_seeds
+dppo="${DPPO:-build/dppo}"
+mkdir -p "$runs" "$results"
+
+one_seed() {
+  local s=$1 dir="$runs/wang_seed$1"
+  if [ ! -f "$dir/checkpoint_400.pt" ]; then
+    local resume=""
+    [ -f "$dir/latest.pt" ] && resume="--resume"
+    $dppo train --config configs/risky_bridge_wang.toml --set seed="$s" --threads 1 \
+      --out "$dir" $resume > "$runs/wang_seed$s.log"
+  fi
+  [ -f "$results/wang_seed$s.json" ] ||
+    $dppo eval --checkpoint "$dir/checkpoint_400.pt" --episodes 2000 --threads 1 \
+      --out "$results/wang_seed$s.json" > /dev/null
+  # every 10th iteration of the metrics is enough to draw the training curve
+  awk 'NR % 10 == 0' "$dir/metrics.jsonl" > "$results/wang_seed$s.metrics.jsonl"
+}
+
+for ((s = 1; s <= seeds; s += 2)); do
+  one_seed "$s" &
+  [ $((s + 1)) -le "$seeds" ] && one_seed $((s + 1)) &
+  wait
+done
+python3 experiments/check_risk_table.py "$results"/wang_seed*.json | tee "$results/summary.txt"

@@ -1,0 +1,52 @@
+// The sections of PPO / DPPO: the critic (expected value or quantiles, its loss and targets) and
+// the PPO update itself.
+#pragma once
+
+#include "dppo/util/enum_names.h"
+
+namespace dppo {
+
+enum class CriticKind { kExpected, kQuantile };  // PPO | DPPO
+inline constexpr EnumNames<CriticKind, 2> kCriticKindNames{
+    {{{CriticKind::kExpected, "expected"}, {CriticKind::kQuantile, "quantile"}}}};
+
+enum class ValueLoss { kEnergy, kQuantileHuber, kQuantileL1 };
+inline constexpr EnumNames<ValueLoss, 3> kValueLossNames{{{{ValueLoss::kEnergy, "energy"},
+                                                           {ValueLoss::kQuantileHuber,
+                                                            "quantile_huber"},
+                                                           {ValueLoss::kQuantileL1,
+                                                            "quantile_l1"}}}};
+
+enum class LearningRateSchedule { kAdaptive, kFixed };  // adaptive: on the policy's KL
+inline constexpr EnumNames<LearningRateSchedule, 2> kScheduleNames{
+    {{{LearningRateSchedule::kAdaptive, "adaptive"}, {LearningRateSchedule::kFixed, "fixed"}}}};
+
+struct CriticConfig {
+  CriticKind kind = CriticKind::kQuantile;
+  int num_quantiles = 50;
+  ValueLoss loss = ValueLoss::kEnergy;  // quantile kind only
+  int energy_samples = 0;  // 0 = exact over all quantiles; > 0 = resample this many (authors: 100)
+  double huber_kappa = 1.0;
+  double sr_lambda = 1.0;  // SR(lambda) target mixing: 0 = 1-step, 1 = N-step
+
+  bool distributional() const { return kind == CriticKind::kQuantile; }
+  int outputs() const { return distributional() ? num_quantiles : 1; }
+};
+
+struct PpoConfig {
+  int epochs = 5;
+  int minibatches = 4;
+  double clip = 0.2;
+  double entropy_coef = 0.01;
+  double value_coef = 1.0;
+  bool clip_value_loss = true;  // expected critic only
+  double max_grad_norm = 1.0;
+  double learning_rate = 1e-3;
+  LearningRateSchedule schedule = LearningRateSchedule::kAdaptive;
+  double desired_kl = 0.01;
+  double gamma = 0.99;
+  double lambda = 0.95;  // GAE
+  bool normalize_advantages = true;
+};
+
+}  // namespace dppo

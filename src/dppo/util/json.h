@@ -1,0 +1,15 @@
+// JSON for everything dppo writes or reads as JSON (nlohmann/json), except the dependency-free
+// runtime header, which parses its own small metadata format.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace dppo {
+
+using Json = nlohmann::ordered_json;  // keys keep the order they were added in
+
+// Pretty-printed text with a final newline (tables, metadata); non-finite numbers are null.
+inline std::string json_text(const Json& value) { return value.dump(2) + "\n"; }
+
+}  // namespace dppo
