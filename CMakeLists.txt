@@ -14,6 +14,10 @@ string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" DPPO_TOP_LEVE
 option(DPPO_BUILD_TESTS "build the tests" ${DPPO_TOP_LEVEL})
 option(DPPO_BUILD_BENCHMARKS "build the benchmarks" ${DPPO_TOP_LEVEL})
 
+if(NOT DPPO_TOP_LEVEL)
+  # embedded: the dependencies' imported targets must be visible where dppo::dppo is linked
+  set(CMAKE_FIND_PACKAGE_TARGETS_GLOBAL ON)
+endif()
 find_package(Torch REQUIRED)
 find_package(mujoco REQUIRED)
 find_package(tomlplusplus REQUIRED)

@@ -5,9 +5,9 @@
 #include <memory>
 
 #include "commands.h"
-#include "dppo/viz/recorder.h"
-#include "dppo/tasks/locomotion/scenes.h"
 #include "dppo/eval/teleop.h"
+#include "dppo/tasks/locomotion/scenes.h"
+#include "dppo/viz/recorder.h"
 #include "dppo/viz/viewer.h"
 
 namespace dppo::cli {
@@ -30,8 +30,7 @@ struct ViewArgs {
 void add_view_options(CLI::App& command, ViewArgs& args) {
   args.source.add_to(command);
   auto& v = args.view;
-  command.add_option("--scene", v.session.scene, "scene: " + scene_help())
-      ->capture_default_str();
+  command.add_option("--scene", v.session.scene, "scene: " + scene_help())->capture_default_str();
   command
       .add_option("--betas", v.betas,
                   "comma-separated betas, one robot each, side by side (default: one robot at "

@@ -9,6 +9,7 @@
 
 #include "dppo/algo/ppo.h"
 #include "dppo/algo/value_losses.h"
+#include "dppo/config/train_config.h"
 #include "dppo/util/openblas.h"
 
 namespace dppo {

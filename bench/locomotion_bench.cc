@@ -141,7 +141,8 @@ EnvRun env_steps(const TrainConfig& config, bool rough, int count, int steps, in
 }
 
 double inference_ms(const TrainConfig& config, int num_obs, int count) {
-  ActorCritic policy(PolicyShape{num_obs, kNumJoints, num_obs - 1, config.critic.outputs()}, config.policy);
+  ActorCritic policy(PolicyShape{num_obs, kNumJoints, num_obs - 1, config.critic.outputs()},
+                     config.policy);
   torch::NoGradGuard no_grad;
   const auto obs = torch::randn({count, num_obs});
   policy->action_mean(policy->normalize(obs));

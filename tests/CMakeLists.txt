@@ -24,7 +24,7 @@ add_test(NAME Embedding.FindPackageConsumerBuildsAndRuns
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_find_package
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/find_package_test.cmake)
 add_test(NAME Embedding.AddSubdirectoryConsumerConfigures
-         COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/consumer
+         COMMAND ${CMAKE_COMMAND} --fresh -S ${CMAKE_CURRENT_SOURCE_DIR}/consumer
                  -B ${CMAKE_CURRENT_BINARY_DIR}/consumer_add_subdirectory
                  -DDPPO_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DDPPO_WITH_VIZ=OFF)
 set_tests_properties(Embedding.FindPackageConsumerBuildsAndRuns

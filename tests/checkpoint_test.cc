@@ -25,7 +25,7 @@ TEST(Checkpoint, RoundTripGivesIdenticalActionsValuesAndState) {
   const PolicyShape shape = PolicyShape{3, 2, 2, config.critic.outputs()};
   ActorCritic policy(shape, config.policy);
   policy->update_normalizer(torch::randn({64, 3}) * 3 + 1);
-  Ppo ppo(policy, config.ppo, config.critic, config.risk.metric, 1, 1, 42);
+  Ppo ppo(policy, config.ppo, config.critic, config.risk.metric, 1, 2, 42);
   ppo.set_learning_rate(3e-4);
   // one act, so that the generator has moved from its seed
   ppo.act(torch::randn({1, 3}));
@@ -47,15 +47,13 @@ TEST(Checkpoint, RoundTripGivesIdenticalActionsValuesAndState) {
   // restoring continues the random stream and the schedule where they were saved: the next
   // sampled actions are the same
   ActorCritic other(shape, config.policy);
-  Ppo other_ppo(other, config.ppo, config.critic, config.risk.metric, 1, 1, 7);
+  Ppo other_ppo(other, config.ppo, config.critic, config.risk.metric, 1, 2, 7);
   const auto state = restore_checkpoint(dir / "c.pt", other_ppo);
   EXPECT_EQ(state.iteration, 17);
   EXPECT_DOUBLE_EQ(other_ppo.learning_rate(), 3e-4);
   EXPECT_EQ(state.env_state, (std::vector<int64_t>{3, 1, 4}));
-  Ppo saved_ppo(policy, config.ppo, config.critic, config.risk.metric, 1, 1, 42);
-  saved_ppo.act(torch::randn({1, 3}));  // the generator where it was saved
   const auto raw = torch::randn({1, 3});
-  EXPECT_TRUE(torch::equal(saved_ppo.act(raw), other_ppo.act(raw)));
+  EXPECT_TRUE(torch::equal(ppo.act(raw), other_ppo.act(raw)));
   EXPECT_TRUE(torch::equal(other->normalizer->mean(), policy->normalizer->mean()));
 }
 

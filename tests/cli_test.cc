@@ -96,8 +96,7 @@ TEST(Cli, TrainsAndEvaluatesTheQuadruped) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("lin_vel_error"), std::string::npos) << r.output;
   const std::string table = read(json);
-  for (const char* key :
-       {"\"episodes\": 8", "\"lin_vel_error\"", "\"mean_length\": 50"}) {
+  for (const char* key : {"\"episodes\": 8", "\"lin_vel_error\"", "\"mean_length\": 50"}) {
     EXPECT_NE(table.find(key), std::string::npos) << key << " in " << table;
   }
   EXPECT_EQ(table.find("bridge_rate"), std::string::npos) << "a risky_bridge column";

@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 
+#include "dppo/algo/ppo.h"
 #include "dppo/export/exported_policy.h"
 #include "dppo/runtime/policy_runtime.h"
 
@@ -39,12 +40,12 @@ LoadedPolicy random_policy(const std::string& activation) {
   config.policy.actor_hidden = {32, 16};
   config.policy.critic_hidden = {24};
   config.critic.num_quantiles = kQuantiles;
-  ActorCritic policy(PolicyShape{kObs, kActions, kBetaColumn, config.critic.outputs()}, config.policy);
+  ActorCritic policy(PolicyShape{kObs, kActions, kBetaColumn, config.critic.outputs()},
+                     config.policy);
   policy->update_normalizer(torch::randn({256, kObs}) * 2.0 + 0.5);
-  torch::optim::Adam adam(policy->parameters());
-  auto generator = at::make_generator<at::CPUGeneratorImpl>(1);
+  Ppo ppo(policy, config.ppo, config.critic, config.risk.metric, 1, 1, 1);
   const auto path = temp_dir() / ("policy_" + activation + ".pt");
-  save_checkpoint(path, config, policy, adam, generator, {});
+  save_checkpoint(path, config, ppo, {});
   return load_policy(path);
 }
 

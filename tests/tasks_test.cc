@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
+#include "dppo/tasks/pendulum/pendulum.h"
 #include "dppo/tasks/registry.h"
 #include "dppo/tasks/risky_bridge/risky_bridge.h"
 
@@ -173,6 +175,49 @@ TEST_F(RiskyBridgeTest, SampledBetaStaysInTheTrainingRange) {
     EXPECT_GE(obs[2], -0.5f);
     EXPECT_LE(obs[2], 0.25f);
   }
+}
+
+}  // namespace
+}  // namespace dppo
+
+namespace dppo {
+namespace {
+
+TEST(Pendulum, OneStepOfTheGymDynamics) {
+  PendulumEnv env(PendulumConfig{});
+  Rng rng(1);
+  env.reset(rng);
+  env.set_state(0.5, 0.2);
+  const float action = 0.5f;  // 1 N m
+  const auto result = env.step(&action, rng);
+  const double theta_dot = 0.2 + (3 * 10.0 / 2 * std::sin(0.5) + 3.0 * 1.0) * 0.05;
+  EXPECT_NEAR(env.theta_dot(), theta_dot, 1e-12);
+  EXPECT_NEAR(env.theta(), 0.5 + theta_dot * 0.05, 1e-12);
+  EXPECT_NEAR(result.reward, -(0.25 + 0.1 * 0.04 + 0.001 * 1.0), 1e-6);
+  EXPECT_FALSE(result.terminated);
+  float obs[3];
+  env.observe(obs);
+  EXPECT_NEAR(obs[0], std::cos(env.theta()), 1e-6);
+  EXPECT_NEAR(obs[1], std::sin(env.theta()), 1e-6);
+}
+
+TEST(Pendulum, SpeedIsClippedAndEpisodesTimeOut) {
+  PendulumConfig config;
+  config.max_steps = 3;
+  PendulumEnv env(config);
+  Rng rng(2);
+  env.reset(rng);
+  env.set_state(1.0, 7.9);
+  const float push = 1.0f;
+  EXPECT_FALSE(env.step(&push, rng).timed_out);
+  EXPECT_DOUBLE_EQ(env.theta_dot(), 8.0);
+  EXPECT_FALSE(env.step(&push, rng).timed_out);
+  EXPECT_TRUE(env.step(&push, rng).timed_out);
+  // the angle wraps: far below and far above upright cost the same
+  PendulumEnv a(config), b(config);
+  a.set_state(3.0, 0), b.set_state(3.0 - 4 * std::numbers::pi, 0);
+  const float none = 0.f;
+  EXPECT_NEAR(a.step(&none, rng).reward, b.step(&none, rng).reward, 1e-5);
 }
 
 }  // namespace

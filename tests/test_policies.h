@@ -15,7 +15,8 @@ namespace dppo::testing {
 // A real (untrained) quadruped policy checkpoint.
 inline std::filesystem::path flat_checkpoint() {
   // per process: ctest runs the tests of this file in parallel processes
-  const auto dir = std::filesystem::temp_directory_path() / ("dppo_viz_test_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("dppo_viz_test_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const auto path = dir / "flat.pt";
   if (std::filesystem::exists(path)) return path;

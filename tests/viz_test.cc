@@ -10,19 +10,19 @@
 
 #include "cli_run.h"
 #include "dppo/config/config_file.h"
+#include "dppo/eval/timeline.h"
 #include "dppo/runner/checkpoint.h"
 #include "dppo/viz/headless_gl.h"
 #include "dppo/viz/renderer.h"
-#include "dppo/eval/timeline.h"
 #include "test_policies.h"
 
 namespace dppo::viz {
 namespace {
 
 namespace fs = std::filesystem;
+using dppo::testing::flat_checkpoint;
 using dppo::testing::run_cli;
 using dppo::testing::run_shell;
-using dppo::testing::flat_checkpoint;
 
 TEST(Render, HeadlessFrameShowsTheRobot) {
   SessionOptions options;

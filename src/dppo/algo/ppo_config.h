@@ -11,11 +11,10 @@ inline constexpr EnumNames<CriticKind, 2> kCriticKindNames{
     {{{CriticKind::kExpected, "expected"}, {CriticKind::kQuantile, "quantile"}}}};
 
 enum class ValueLoss { kEnergy, kQuantileHuber, kQuantileL1 };
-inline constexpr EnumNames<ValueLoss, 3> kValueLossNames{{{{ValueLoss::kEnergy, "energy"},
-                                                           {ValueLoss::kQuantileHuber,
-                                                            "quantile_huber"},
-                                                           {ValueLoss::kQuantileL1,
-                                                            "quantile_l1"}}}};
+inline constexpr EnumNames<ValueLoss, 3> kValueLossNames{
+    {{{ValueLoss::kEnergy, "energy"},
+      {ValueLoss::kQuantileHuber, "quantile_huber"},
+      {ValueLoss::kQuantileL1, "quantile_l1"}}}};
 
 enum class LearningRateSchedule { kAdaptive, kFixed };  // adaptive: on the policy's KL
 inline constexpr EnumNames<LearningRateSchedule, 2> kScheduleNames{

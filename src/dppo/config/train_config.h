@@ -10,6 +10,7 @@
 #include "dppo/nn/policy_config.h"
 #include "dppo/risk/risk_config.h"
 #include "dppo/tasks/locomotion/locomotion_config.h"
+#include "dppo/tasks/pendulum/pendulum_config.h"
 #include "dppo/tasks/risky_bridge/risky_bridge_config.h"
 
 namespace dppo {
@@ -39,6 +40,7 @@ struct TrainConfig {
   // tasks/registry.cc)
   RiskyBridgeConfig risky_bridge;
   LocomotionConfig locomotion;
+  PendulumConfig pendulum;
 };
 
 }  // namespace dppo

@@ -26,6 +26,7 @@ void ThreadPool::run_blocks() {
 }
 
 void ThreadPool::parallel_for(int n, const std::function<void(int, int)>& body) {
+  if (n <= 0) return;
   if (workers_.empty() || n < 2) {
     body(0, n);
     return;

@@ -75,7 +75,7 @@ PlaySession::PlaySession(const SessionOptions& options) : impl_(std::make_unique
   s.fallen_steps.assign(s.starts.size(), 0);
   s.hold_steps = std::max(1, static_cast<int>(options.fallen_hold / world->policy_dt));
   s.rng = Rng(options.seed);
-  s.info = {options.checkpoint,       config.task,         algorithm_name(config),
+  s.info = {options.checkpoint,       config.task,        algorithm_name(config),
             s.loaded.state.iteration, config.risk.metric, config.risk.range()};
   s.loaded.policy->eval();
   reset();

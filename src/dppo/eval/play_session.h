@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "dppo/eval/teleop.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
 #include "dppo/tasks/locomotion/scenes.h"
-#include "dppo/eval/teleop.h"
 
 namespace dppo {
 

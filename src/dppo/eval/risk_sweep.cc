@@ -2,15 +2,14 @@
 
 #include <torch/torch.h>
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
-#include <cmath>
-
 #include "dppo/runner/env_tensors.h"
 #include "dppo/runner/metrics_log.h"
-#include "dppo/util/json.h"
 #include "dppo/tasks/registry.h"
+#include "dppo/util/json.h"
 
 namespace dppo {
 
@@ -54,8 +53,14 @@ double metric_or(const EnvSpec& spec, const EpisodeSummary& s, const std::string
 
 RiskSweepRow make_row(const TrainConfig& config, double beta, const EnvSpec& spec,
                       const EpisodeSummary& s) {
-  RiskSweepRow row{algorithm_name(config), to_string(config.risk.metric), beta, s.episodes,
-                   s.mean_return,          s.mean_length,                  0,    {},
+  RiskSweepRow row{algorithm_name(config),
+                   to_string(config.risk.metric),
+                   beta,
+                   s.episodes,
+                   s.mean_return,
+                   s.mean_length,
+                   0,
+                   {},
                    {}};
   row.fall_rate = metric_or(spec, s, spec.fall_metric, s.termination_rate);
   for (const auto& c : spec.report_columns) {
@@ -93,8 +98,10 @@ std::vector<RiskSweepRow> risk_sweep(LoadedPolicy& loaded, const std::vector<dou
     // the same seed for every beta: differences come from the policy, not from the gusts drawn
     const auto [spec, records] = run_episodes(loaded, beta, episodes, seed);
     const EpisodeSummary s = summarize(records, spec.episode_metrics.size());
-    RiskSweepRow row = make_row(loaded.config, beta, spec, s);
-    rows.push_back(std::move(row));
+    const bool has_beta = spec.beta_column >= 0;
+    const double shown = has_beta ? beta : neutral_beta(loaded.config.risk.metric);
+    rows.push_back(make_row(loaded.config, shown, spec, s));
+    if (!has_beta) break;  // a task without beta: one row says it all
   }
   return rows;
 }
@@ -127,9 +134,9 @@ std::string format_table(const std::vector<RiskSweepRow>& rows) {
 std::string to_json(const std::vector<RiskSweepRow>& rows) {
   Json all = Json::array();
   for (const auto& r : rows) {
-    Json row = {{"algorithm", r.algorithm}, {"metric", r.metric},
-                                  {"beta", r.beta},           {"episodes", r.episodes},
-                                  {"mean_return", r.mean_return}, {"fall_rate", r.fall_rate}};
+    Json row = {
+        {"algorithm", r.algorithm}, {"metric", r.metric},           {"beta", r.beta},
+        {"episodes", r.episodes},   {"mean_return", r.mean_return}, {"fall_rate", r.fall_rate}};
     for (const auto& [name, value] : r.columns) row[name] = value;
     row["mean_length"] = r.mean_length;
     for (const auto& [name, value] : r.task_metrics) row[name] = value;

@@ -4,8 +4,8 @@
 
 #include <torch/torch.h>
 
-#include "dppo/nn/policy_config.h"
 #include "dppo/nn/networks.h"
+#include "dppo/nn/policy_config.h"
 
 namespace dppo {
 
@@ -15,7 +15,6 @@ struct PolicyShape {
   int64_t beta_column = -1;    // -1: the task has no beta
   int64_t critic_outputs = 1;  // 1 = expected value, N = quantiles
 };
-
 
 class ActorCriticImpl : public torch::nn::Module {
  public:

@@ -112,8 +112,7 @@ TrainResult Loop::run() {
     if (state_.iteration % config_.runner.save_interval == 0 || last) {
       save(options_.run_dir / ("checkpoint_" + std::to_string(state_.iteration) + ".pt"));
     }
-    report(episodes, stats, seconds,
-           std::chrono::duration<double>(end - update_start).count());
+    report(episodes, stats, seconds, std::chrono::duration<double>(end - update_start).count());
     if (stopping()) {
       result.interrupted = true;
       break;
@@ -128,7 +127,8 @@ void Loop::report(const std::vector<EpisodeRecord>& episodes, const UpdateStats&
                   double iteration_seconds, double update_seconds) {
   const EpisodeSummary summary = summarize(episodes, env_->spec().episode_metrics.size());
   if (summary.episodes > 0) last_mean_return_ = summary.mean_return;
-  const auto samples = static_cast<double>(int64_t{config_.runner.steps_per_env} * env_->num_envs());
+  const auto samples =
+      static_cast<double>(int64_t{config_.runner.steps_per_env} * env_->num_envs());
   const double steps_per_second = samples / iteration_seconds;
   MetricsRow row;
   row.add("iteration", state_.iteration)
@@ -147,8 +147,8 @@ void Loop::report(const std::vector<EpisodeRecord>& episodes, const UpdateStats&
   if (!options_.print_progress) return;
   const double eta = (config_.runner.iterations - state_.iteration) * iteration_seconds;
   std::printf("it %5lld/%d | %7.0f steps/s | return %8.3f | len %6.1f",
-              static_cast<long long>(state_.iteration), config_.runner.iterations,
-              steps_per_second, summary.mean_return, summary.mean_length);
+              static_cast<long long>(state_.iteration), config_.runner.iterations, steps_per_second,
+              summary.mean_return, summary.mean_length);
   for (const char* name : {"value_loss", "surrogate_loss", "entropy", "learning_rate"}) {
     const double value = stat(stats, name);
     if (!std::isnan(value)) std::printf(" | %s %.4g", name, value);

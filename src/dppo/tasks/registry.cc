@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "dppo/tasks/locomotion/locomotion_env.h"
+#include "dppo/tasks/pendulum/pendulum.h"
 #include "dppo/tasks/risky_bridge/risky_bridge.h"
 
 namespace dppo {
@@ -25,6 +26,7 @@ const std::vector<TaskEntry>& tasks() {
       {"risky_bridge", &make_risky_bridge},
       {"locomotion_flat", &make_locomotion_flat, &shaping_of_locomotion},
       {"locomotion_rough", &make_locomotion_rough, &shaping_of_locomotion},
+      {"pendulum", &make_pendulum},
   };
   return list;
 }
@@ -41,6 +43,8 @@ const std::vector<TaskSection>& sections() {
        [](const TrainConfig& c) { validate_risky_bridge(c.risky_bridge); }},
       {[](TrainConfig& c) { return locomotion_fields(c.locomotion); },
        [](const TrainConfig& c) { validate_locomotion(c.locomotion); }},
+      {[](TrainConfig& c) { return pendulum_fields(c.pendulum); },
+       [](const TrainConfig& c) { validate_pendulum(c.pendulum); }},
   };
   return list;
 }

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "dppo/eval/timeline.h"
 #include "dppo/viz/headless_gl.h"
 #include "dppo/viz/renderer.h"
-#include "dppo/eval/timeline.h"
 #include "dppo/viz/video_writer.h"
 
 namespace dppo::viz {

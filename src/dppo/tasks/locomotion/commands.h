@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 
 #include "dppo/env/vec_env.h"
 #include "dppo/risk/distortion.h"

@@ -14,8 +14,7 @@ int next_terrain_level(int level, int rows, double walked, double commanded_spee
 }
 
 double penalty_factor(const RewardsConfig& config, int64_t steps) {
-  const double ramp =
-      std::min(1.0, static_cast<double>(steps) / std::max(1, config.penalty_steps));
+  const double ramp = std::min(1.0, static_cast<double>(steps) / std::max(1, config.penalty_steps));
   return config.penalty_start + (1.0 - config.penalty_start) * ramp;
 }
 

@@ -47,11 +47,8 @@ std::vector<Field> locomotion_fields(LocomotionConfig& c) {
        "shares of smooth_slope, rough_slope, stairs_up, stairs_down, discrete, stepping_stones, "
        "gaps, flat",
        0, 1e6},
-      {"locomotion.terrain.type",
-       &t.type,
-       "one type for every column (overrides proportions); '' = proportions",
-       -kInf,
-       kInf,
+      {"locomotion.terrain.type", &t.type,
+       "one type for every column (overrides proportions); '' = proportions", -kInf, kInf,
        terrain_type_choices()},
       {"locomotion.terrain.step_height", &t.step_height, "m, height of the 'step' type", -2, 2},
       {"locomotion.terrain.curriculum", &t.curriculum, "move robots between levels by distance"},

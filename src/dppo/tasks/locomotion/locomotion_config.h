@@ -69,10 +69,10 @@ struct RewardScales {
 // The paper's reward-shaping baselines: none | ppo1 (tracking_lin_vel x beta, beta in [0, 2]) |
 // ppo2 (the terms as Diracs, Wang-distorted mean, beta in [-0.25, 0.25])
 enum class RewardShaping { kNone, kPpo1, kPpo2 };
-inline constexpr EnumNames<RewardShaping, 3> kRewardShapingNames{{{{RewardShaping::kNone, "none"},
-                                                                   {RewardShaping::kPpo1, "ppo1"},
-                                                                   {RewardShaping::kPpo2,
-                                                                    "ppo2"}}}};
+inline constexpr EnumNames<RewardShaping, 3> kRewardShapingNames{
+    {{{RewardShaping::kNone, "none"},
+      {RewardShaping::kPpo1, "ppo1"},
+      {RewardShaping::kPpo2, "ppo2"}}}};
 
 struct RewardsConfig {
   RewardScales scales;

@@ -196,8 +196,8 @@ RewardState LocomotionEnv::reward_state() {
     state.torques[j] = torques_[j];
   }
   last_dof_vel_ = state.dof_vel;
-  base_contact_ |= contacts_.read(model_, data_.get(), world_->index, config_.rewards,
-                                  world_->policy_dt, state);
+  base_contact_ |=
+      contacts_.read(model_, data_.get(), world_->index, config_.rewards, world_->policy_dt, state);
   return state;
 }
 

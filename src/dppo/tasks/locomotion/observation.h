@@ -5,8 +5,8 @@
 #include <array>
 #include <span>
 
-#include "dppo/tasks/locomotion/locomotion_config.h"
 #include "dppo/env/vec_env.h"
+#include "dppo/tasks/locomotion/locomotion_config.h"
 #include "dppo/tasks/locomotion/robot.h"
 #include "dppo/tasks/locomotion/terrain.h"
 

@@ -120,7 +120,8 @@ double combine_rewards(const std::vector<RewardTerm>& terms, const std::vector<d
     total *= static_cast<double>(sorted.size());
   } else {
     for (size_t k = 0; k < terms.size(); ++k) {
-      const bool scaled = config.shaping == RewardShaping::kPpo1 && terms[k].name == "tracking_lin_vel";
+      const bool scaled =
+          config.shaping == RewardShaping::kPpo1 && terms[k].name == "tracking_lin_vel";
       total += scaled ? beta * values[k] : values[k];
     }
   }

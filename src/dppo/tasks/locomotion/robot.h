@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "dppo/tasks/locomotion/locomotion_config.h"
 #include "dppo/env/mujoco_handles.h"
+#include "dppo/tasks/locomotion/locomotion_config.h"
 #include "dppo/tasks/locomotion/terrain.h"
 
 namespace dppo {

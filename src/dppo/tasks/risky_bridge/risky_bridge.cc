@@ -6,7 +6,8 @@
 namespace dppo {
 
 EnvSpec RiskyBridgeEnv::spec() {
-  return {3, 2, 2, {"took_bridge", "fell", "reached_goal"}, "fell", {{"took_bridge", "bridge_rate"}}};
+  return {
+      3, 2, 2, {"took_bridge", "fell", "reached_goal"}, "fell", {{"took_bridge", "bridge_rate"}}};
 }
 
 RiskyBridgeEnv::RiskyBridgeEnv(const RiskyBridgeConfig& config, BetaRange beta_range,

@@ -1,0 +1,56 @@
+#include "dppo/tasks/pendulum/pendulum.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace dppo {
+
+namespace {
+double wrap(double angle) { return std::remainder(angle, 2.0 * std::numbers::pi); }
+}  // namespace
+
+EnvSpec PendulumEnv::spec() {
+  return {3, 1, -1, {"upright_share"}, "", {{"upright_share", "upright"}}};
+}
+
+void PendulumEnv::reset(Rng& rng) {
+  theta_ = std::uniform_real_distribution<double>(-std::numbers::pi, std::numbers::pi)(rng);
+  theta_dot_ = std::uniform_real_distribution<double>(-1.0, 1.0)(rng);
+  steps_ = upright_steps_ = 0;
+}
+
+Env::StepResult PendulumEnv::step(const float* action, Rng&) {
+  const auto& c = config_;
+  const double a = std::isfinite(action[0]) ? std::clamp<double>(action[0], -1.0, 1.0) : 0.0;
+  const double u = a * c.max_torque;
+  const double angle = wrap(theta_);
+  const double cost = angle * angle + 0.1 * theta_dot_ * theta_dot_ + 0.001 * u * u;
+  theta_dot_ += (3.0 * c.gravity / (2.0 * c.length) * std::sin(theta_) +
+                 3.0 / (c.mass * c.length * c.length) * u) *
+                c.dt;
+  theta_dot_ = std::clamp(theta_dot_, -c.max_speed, c.max_speed);
+  theta_ += theta_dot_ * c.dt;
+  ++steps_;
+  upright_steps_ += std::abs(wrap(theta_)) < 0.5;
+  return {static_cast<float>(-cost), false, steps_ >= c.max_steps};
+}
+
+void PendulumEnv::observe(float* obs) const {
+  obs[0] = static_cast<float>(std::cos(theta_));
+  obs[1] = static_cast<float>(std::sin(theta_));
+  obs[2] = static_cast<float>(theta_dot_);
+}
+
+void PendulumEnv::episode_metrics(double* out) const {
+  out[0] = static_cast<double>(upright_steps_) / std::max(1, steps_);
+}
+
+std::unique_ptr<VecEnv> make_pendulum(const TrainConfig& config, const TaskOptions&, int num_envs) {
+  const PendulumConfig task = config.pendulum;
+  return std::make_unique<EnvPool>(
+      PendulumEnv::spec(), [&] { return std::make_unique<PendulumEnv>(task); }, num_envs,
+      config.env.num_threads);
+}
+
+}  // namespace dppo
