@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # End-to-end training throughput on risky_bridge (env stepping, inference, GAE/SR(lambda) and the
 # update), from the run's own metrics: env steps per second over iterations 11..N.
-#   bench/risky_bridge_e2e.sh [THREADS] [ITERATIONS]
+#   [DPPO=binary] bench/risky_bridge_e2e.sh [THREADS] [ITERATIONS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 threads="${1:-2}"
 iterations="${2:-60}"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-build/dppo train --config configs/risky_bridge_wang.toml --threads "$threads" \
+"${DPPO:-build/dppo}" train --config configs/risky_bridge_wang.toml --threads "$threads" \
   --set runner.iterations="$iterations" --out "$dir/run" > /dev/null
 python3 - "$dir/run/metrics.jsonl" "$threads" <<'PY'
 import json, sys

@@ -6,6 +6,7 @@ packages=(
   libmujoco-dev libqhull-dev          # physics (MuJoCo's CMake config needs qhull)
   libtorch-dev libopenblas0-openmp    # networks; OpenBLAS replaces the slow reference BLAS
   libtomlplusplus-dev libcli11-dev    # configs and command line
+  nlohmann-json3-dev                  # JSON (tables, metrics, metadata)
   libonnx-dev libprotobuf-dev         # ONNX export and its checker
   python3-torch                       # the export tests load TorchScript in Python too
   libgtest-dev libbenchmark-dev       # tests and benchmarks

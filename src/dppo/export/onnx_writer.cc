@@ -104,10 +104,8 @@ void add_metadata(onnx::ModelProto& model, const std::string& key, const std::st
   entry->set_value(value);
 }
 
-}  // namespace
-
-void write_onnx(const ExportedPolicy& p, const std::string& path) {
-  onnx::ModelProto model;
+// The model's identity and the policy's metadata.
+void describe(onnx::ModelProto& model, const ExportedPolicy& p) {
   model.set_ir_version(onnx::IR_VERSION);
   model.set_producer_name("dppo");
   model.set_doc_string("dppo risk-aware policy: action = actor mean of (obs with beta inserted)");
@@ -121,15 +119,10 @@ void write_onnx(const ExportedPolicy& p, const std::string& path) {
   add_metadata(model, "sign_convention", p.sign_convention);
   add_metadata(model, "observation_layout", p.observation_layout);
   add_metadata(model, "beta_column", std::to_string(p.beta_column));
+}
 
-  auto* graph = model.mutable_graph();
-  graph->set_name("dppo_policy");
-  GraphBuilder g(graph);
-  g.io(true, "obs", p.num_obs - 1);
-  g.io(true, "beta", 1);
-  g.io(false, "action", p.num_actions);
-
-  // full observation: obs[:, :c], beta, obs[:, c:] (empty parts left out)
+// full observation "full_obs": obs[:, :c], beta, obs[:, c:] (empty parts left out)
+void insert_beta(GraphBuilder& g, const ExportedPolicy& p) {
   std::vector<std::string> parts;
   const int64_t c = p.beta_column;
   const auto axes = g.ints("axis_1", {1});
@@ -150,6 +143,21 @@ void write_onnx(const ExportedPolicy& p, const std::string& path) {
   axis->set_name("axis");
   axis->set_type(onnx::AttributeProto::INT);
   axis->set_i(1);
+}
+
+}  // namespace
+
+void write_onnx(const ExportedPolicy& p, const std::string& path) {
+  onnx::ModelProto model;
+  describe(model, p);
+  auto* graph = model.mutable_graph();
+  graph->set_name("dppo_policy");
+  GraphBuilder g(graph);
+  g.io(true, "obs", p.num_obs - 1);
+  g.io(true, "beta", 1);
+  g.io(false, "action", p.num_actions);
+
+  insert_beta(g, p);
   g.node("Sub", {"full_obs", g.floats("obs_mean", p.mean, {p.num_obs})}, "centred_obs");
   g.node("Mul", {"centred_obs", g.floats("obs_scale", p.scale, {p.num_obs})}, "normalised_obs");
   g.mlp("normalised_obs", p.actor, "actor", p.activation, "action");

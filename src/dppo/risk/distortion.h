@@ -37,7 +37,6 @@ struct RiskMetricInfo {
   BetaRange training;               // the range the paper trains on (Wang [-1.5, 1.5], CVaR (0, 1])
   BetaRange valid;                  // the range beta may take at all
   double neutral;                   // the beta at which the metric is the mean (VaR: the median)
-  bool more_averse_when_larger;     // the direction of beta that is averse
   std::vector<double> sweep_betas;  // what an evaluation reports by default
   std::string sign_convention;      // one line for users
 };
