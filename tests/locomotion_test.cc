@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <torch/script.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -38,6 +39,29 @@ TEST(Terrain, HeightsMatchMuJoCosCollisionSurface) {
     worst = std::max(worst, std::abs((10.0 - distance) - f.height_at(origin[0], origin[1])));
   }
   EXPECT_LT(worst, 2e-4) << "height field and MuJoCo disagree";
+}
+
+TEST(Terrain, DefaultMixHasThePapersSevenTypesAndInvertedSlopes) {
+  TerrainConfig c;  // 10 levels x 20 columns
+  const Terrain t = generate_terrain(c, 1);
+  std::set<TerrainType> types(t.column_types.begin(), t.column_types.end());
+  EXPECT_EQ(types.size(), 7u);
+  EXPECT_FALSE(types.count(TerrainType::kFlat));
+  // the smooth slopes: the first rises toward its centre, the second falls toward it
+  std::vector<int> smooth;
+  for (int col = 0; col < t.cols; ++col) {
+    if (t.column_types[col] == TerrainType::kSmoothSlope) smooth.push_back(col);
+  }
+  ASSERT_EQ(smooth.size(), 2u);
+  const int top = t.rows - 1;
+  auto centre_minus_edge = [&](int col) {
+    const auto& o = t.origin(top, col);
+    return o[2] - t.field.height_at(o[0] - 3.9, o[1]);
+  };
+  EXPECT_TRUE(t.column_inverted[smooth[0]]);
+  EXPECT_LT(centre_minus_edge(smooth[0]), -0.5);  // 0.4 x 0.9 x 2.5 m = 0.9 m down at level 9
+  EXPECT_FALSE(t.column_inverted[smooth[1]]);
+  EXPECT_GT(centre_minus_edge(smooth[1]), 0.5);
 }
 
 TEST(Terrain, IsDeterministicAndFollowsLeggedGymsParameters) {
@@ -296,6 +320,68 @@ TEST(LocomotionEnv, PenaltyCurriculumScalesTorqueAndMotionPenalties) {
     } else if (name == "reward/alive") {
       EXPECT_DOUBLE_EQ(fresh[m], trained[m]);
     }
+  }
+}
+
+// Episode metrics of one env walking 20 fixed actions at a fixed beta under a reward shaping.
+std::vector<double> shaped_episode(RewardShaping shaping, double beta, double* training_return) {
+  TrainConfig config;
+  config.locomotion.rewards.shaping = shaping;
+  auto world = make_locomotion_world(config, {true, beta}, false);
+  LocomotionEnv env(world, 0);
+  Rng rng(1);
+  env.reset(rng);
+  float action[kNumJoints];
+  *training_return = 0;
+  for (int k = 0; k < 20; ++k) {
+    for (int j = 0; j < kNumJoints; ++j) action[j] = 0.3f * std::sin(0.5f * k + j);
+    *training_return += env.step(action, rng).reward;
+  }
+  std::vector<double> out(locomotion_spec(*world).episode_metrics.size());
+  env.episode_metrics(out.data());
+  return out;
+}
+
+TEST(LocomotionEnv, ShapingBaselinesAreScoredOnTheOriginalReward) {
+  const auto spec = locomotion_spec(*make_locomotion_world(TrainConfig{}, {true, 0.0}, false));
+  ASSERT_EQ(spec.return_metric, "original_return");
+  const size_t original = std::find(spec.episode_metrics.begin(), spec.episode_metrics.end(),
+                                    "original_return") -
+                          spec.episode_metrics.begin();
+  double plain = 0, ppo1_zero = 0, ppo1_two = 0, ppo2 = 0;
+  const auto none = shaped_episode(RewardShaping::kNone, 0.0, &plain);
+  EXPECT_NEAR(none[original], plain, 1e-5);  // unshaped: the two returns are one
+  // PPO1 at beta 0 drops the tracking reward, at 2 doubles it; PPO2 at 0.25 weighs low terms
+  // more: their training returns differ, the original return of the same walk does not
+  const auto zero = shaped_episode(RewardShaping::kPpo1, 0.0, &ppo1_zero);
+  const auto two = shaped_episode(RewardShaping::kPpo1, 2.0, &ppo1_two);
+  const auto averse = shaped_episode(RewardShaping::kPpo2, 0.25, &ppo2);
+  EXPECT_LT(ppo1_zero, plain - 1e-3);
+  EXPECT_GT(ppo1_two, plain + 1e-3);
+  EXPECT_LT(ppo2, plain - 1e-3);
+  for (const auto* metrics : {&zero, &two, &averse}) {
+    EXPECT_NEAR((*metrics)[original], none[original], 1e-9);
+  }
+}
+
+TEST(LocomotionConfig, ShapingBaselinesNeedACriticThatSeesBeta) {
+  TrainConfig config;
+  config.task = "locomotion_flat";
+  config.critic.kind = CriticKind::kExpected;
+  config.risk.beta_range = {0.0, 2.0};
+  config.locomotion.rewards.shaping = RewardShaping::kPpo1;
+  try {
+    validate(config);
+    FAIL() << "accepted a shaped reward with a critic blind to beta";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("policy.critic_sees_beta"), std::string::npos);
+  }
+  config.policy.critic_sees_beta = true;
+  EXPECT_NO_THROW(validate(config));
+  for (const char* file : {"locomotion_flat_ppo1.toml", "locomotion_flat_ppo2.toml"}) {
+    TrainConfig shipped;
+    apply_config_file(shipped, std::string(DPPO_SOURCE_DIR) + "/configs/" + file);
+    EXPECT_NO_THROW(validate(shipped)) << file;
   }
 }
 

@@ -9,6 +9,7 @@
 #include "cli_run.h"
 #include "dppo/config/config_file.h"
 #include "dppo/eval/play_session.h"
+#include "dppo/eval/risk_sweep.h"
 #include "dppo/eval/step_up.h"
 #include "dppo/eval/teleop.h"
 #include "dppo/eval/timeline.h"
@@ -216,6 +217,22 @@ TEST(StepUp, EveryTrialHasOneOutcome) {
   EXPECT_DOUBLE_EQ(json[0]["step_height"].get<double>(), 0.41);
   EXPECT_DOUBLE_EQ(json[0]["beta"].get<double>(), -1.0);
   EXPECT_EQ(json[0]["trials"].get<int>(), 4);
+}
+
+TEST(RiskSweep, EvaluatesAtThePenaltiesTrainingReached) {
+  auto loaded = load_policy(flat_checkpoint());
+  loaded.config.locomotion.episode_length = 1.0;
+  auto torques = [&](int64_t total_steps) {
+    loaded.state.total_steps = total_steps;
+    const auto rows = risk_sweep(loaded, {0.0}, 2, 1);
+    return rows.at(0).task_metric("reward/torques");
+  };
+  const int64_t envs = loaded.config.env.num_envs;
+  const double fresh = torques(0);
+  const double trained = torques(envs * loaded.config.locomotion.rewards.penalty_steps);
+  ASSERT_LT(trained, 0.0);
+  // the curriculum starts the torque penalty at a quarter of its weight
+  EXPECT_NEAR(fresh / trained, loaded.config.locomotion.rewards.penalty_start, 2e-3);
 }
 
 }  // namespace

@@ -29,6 +29,8 @@ struct EnvSpec {
   int beta_column = -1;  // observation column holding the risk parameter beta (-1: none)
   std::vector<std::string> episode_metrics;  // names of per-episode task metrics
   std::string fall_metric;  // the episode metric that counts falls; "" = early terminations
+  // the episode metric evaluations report as the return ("" = the sum of the training reward)
+  std::string return_metric;
   std::vector<ReportColumn> report_columns;
 };
 

@@ -70,6 +70,9 @@ PlaySession::PlaySession(const SessionOptions& options) : impl_(std::make_unique
   for (size_t r = 0; r < s.starts.size(); ++r) {
     s.envs.push_back(std::make_unique<LocomotionEnv>(world, static_cast<int>(r)));
     s.envs.back()->set_spawn(s.starts[r]);
+    // the penalty curriculum where training left it
+    s.envs.back()->set_trained_steps(s.loaded.state.total_steps /
+                                     std::max(1, s.loaded.config.env.num_envs));
   }
   s.falls.assign(s.starts.size(), 0);
   s.fallen_steps.assign(s.starts.size(), 0);

@@ -24,6 +24,8 @@ struct Episodes {
 Episodes run_episodes(LoadedPolicy& loaded, double beta, int episodes, uint64_t seed) {
   torch::NoGradGuard no_grad;
   auto env = make_task(loaded.config, {true, beta}, episodes);
+  // the penalty curriculum where training left it, not at its start
+  env->set_trained_steps(loaded.state.total_steps / std::max(1, loaded.config.env.num_envs));
   const EnvSpec& spec = env->spec();
   env->reset(seed);
   std::vector<EpisodeRecord> first(episodes);
@@ -53,16 +55,14 @@ double metric_or(const EnvSpec& spec, const EpisodeSummary& s, const std::string
 
 RiskSweepRow make_row(const TrainConfig& config, double beta, const EnvSpec& spec,
                       const EpisodeSummary& s) {
-  RiskSweepRow row{algorithm_name(config),
-                   to_string(config.risk.metric),
-                   beta,
-                   s.episodes,
-                   s.mean_return,
-                   s.mean_length,
-                   0,
-                   {},
-                   {}};
+  RiskSweepRow row{.algorithm = algorithm_name(config),
+                   .metric = to_string(config.risk.metric),
+                   .beta = beta,
+                   .episodes = s.episodes,
+                   .mean_length = s.mean_length};
   row.fall_rate = metric_or(spec, s, spec.fall_metric, s.termination_rate);
+  row.training_return = s.mean_return;
+  row.mean_return = metric_or(spec, s, spec.return_metric, s.mean_return);
   for (const auto& c : spec.report_columns) {
     row.columns.emplace_back(c.column, metric_or(spec, s, c.metric, std::nan("")));
   }
@@ -134,9 +134,13 @@ std::string format_table(const std::vector<RiskSweepRow>& rows) {
 std::string to_json(const std::vector<RiskSweepRow>& rows) {
   Json all = Json::array();
   for (const auto& r : rows) {
-    Json row = {
-        {"algorithm", r.algorithm}, {"metric", r.metric},           {"beta", r.beta},
-        {"episodes", r.episodes},   {"mean_return", r.mean_return}, {"fall_rate", r.fall_rate}};
+    Json row = {{"algorithm", r.algorithm},
+                {"metric", r.metric},
+                {"beta", r.beta},
+                {"episodes", r.episodes},
+                {"mean_return", r.mean_return},
+                {"training_return", r.training_return},
+                {"fall_rate", r.fall_rate}};
     for (const auto& [name, value] : r.columns) row[name] = value;
     row["mean_length"] = r.mean_length;
     for (const auto& [name, value] : r.task_metrics) row[name] = value;

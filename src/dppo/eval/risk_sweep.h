@@ -16,7 +16,8 @@ struct RiskSweepRow {
   std::string metric;     // the risk metric beta belongs to
   double beta = 0;
   int64_t episodes = 0;
-  double mean_return = 0;
+  double mean_return = 0;      // of the task's return metric (the unshaped reward), else the reward
+  double training_return = 0;  // of the reward the policy was trained on (PPO1 / PPO2: shaped)
   double mean_length = 0;
   double fall_rate = 0;  // the task's fall metric, else the early-termination rate
   std::vector<std::pair<std::string, double>> columns;       // the task's report columns

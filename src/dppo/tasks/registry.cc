@@ -42,7 +42,10 @@ const std::vector<TaskSection>& sections() {
       {[](TrainConfig& c) { return risky_bridge_fields(c.risky_bridge); },
        [](const TrainConfig& c) { validate_risky_bridge(c.risky_bridge); }},
       {[](TrainConfig& c) { return locomotion_fields(c.locomotion); },
-       [](const TrainConfig& c) { validate_locomotion(c.locomotion); }},
+       [](const TrainConfig& c) {
+         validate_locomotion(c.locomotion);
+         validate_shaping_critic(c.locomotion.rewards, c.policy);
+       }},
       {[](TrainConfig& c) { return pendulum_fields(c.pendulum); },
        [](const TrainConfig& c) { validate_pendulum(c.pendulum); }},
   };

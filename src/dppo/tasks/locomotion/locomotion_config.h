@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dppo/config/field.h"
+#include "dppo/nn/policy_config.h"
 
 namespace dppo {
 
@@ -21,8 +22,11 @@ struct TerrainConfig {
   double vertical_scale = 0.005;  // m, heights are rounded to this
   double platform_size = 3.0;     // m, flat square at each tile centre
   // proportions of smooth slope, rough slope, stairs up, stairs down, discrete obstacles,
-  // stepping stones, gaps, flat (legged_gym's default mix)
-  std::vector<double> proportions = {0.1, 0.1, 0.35, 0.25, 0.2, 0.0, 0.0, 0.0};
+  // stepping stones, gaps, flat. The paper trains on seven types; legged_gym's default mix
+  // {0.1, 0.1, 0.35, 0.25, 0.2} has five, so stairs and obstacles give up 0.2 to stepping stones
+  // and gaps. Of 20 columns: 2 smooth slopes (one rising, one falling, as legged_gym), 2 rough
+  // slopes, 5 stairs up, 4 stairs down, 3 discrete, 2 stepping stones, 2 gaps.
+  std::vector<double> proportions = {0.1, 0.1, 0.25, 0.2, 0.15, 0.1, 0.1, 0.0};
   std::string type;           // if set, every column has this type (e.g. stairs_up, step)
   double step_height = 0.27;  // m, height of the single step of type "step"
   bool curriculum = true;     // move robots between levels by distance walked
@@ -126,5 +130,7 @@ struct LocomotionConfig {
 // The keys "locomotion.*" and the checks across them (throw ConfigError naming the key).
 std::vector<Field> locomotion_fields(LocomotionConfig& c);
 void validate_locomotion(const LocomotionConfig& c);
+// A reward-shaping baseline's reward depends on beta: its critic must see beta.
+void validate_shaping_critic(const RewardsConfig& rewards, const PolicyConfig& policy);
 
 }  // namespace dppo

@@ -67,7 +67,7 @@ void LocomotionEnv::reset(Rng& rng) {
   actions_ = last_actions_ = torques_ = {};
   contacts_.reset();
   base_contact_ = unstable_ = false;
-  lin_vel_error_sum_ = ang_vel_error_sum_ = 0;
+  lin_vel_error_sum_ = ang_vel_error_sum_ = original_return_ = 0;
   std::fill(term_sums_.begin(), term_sums_.end(), 0.0);
   for (int j = 0; j < kNumJoints; ++j) last_dof_vel_[j] = data_->qvel[6 + j];
   observe_now(rng);
@@ -212,7 +212,11 @@ double LocomotionEnv::reward(const RewardState& state) {
         terms[k].scale * terms[k].function(state, rc) * (terms[k].curriculum ? curriculum : 1.0);
     term_sums_[k] += term_values_[k];
   }
-  return combine_rewards(terms, term_values_, rc, command_.beta);
+  const double reward = combine_rewards(terms, term_values_, rc, command_.beta);
+  // what evaluations score every method on: the reward without a baseline's shaping
+  original_return_ +=
+      rc.shaping == RewardShaping::kNone ? reward : original_reward(term_values_, rc);
+  return reward;
 }
 
 // New commands and beta, and pushes, on their schedules (training only).
@@ -272,8 +276,9 @@ void LocomotionEnv::episode_metrics(double* out) const {
   out[3] = base_contact_;
   out[4] = unstable_;
   // per-term sums per second of the full episode length (legged_gym's episode/rew_ logs)
+  out[5] = original_return_;
   for (size_t k = 0; k < term_sums_.size(); ++k)
-    out[5 + k] = term_sums_[k] / config_.episode_length;
+    out[6 + k] = term_sums_[k] / config_.episode_length;
 }
 
 }  // namespace dppo

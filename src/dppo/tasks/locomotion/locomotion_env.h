@@ -118,6 +118,7 @@ class LocomotionEnv final : public Env {
   ContactTracker contacts_;
   bool base_contact_ = false, unstable_ = false;
   double lin_vel_error_sum_ = 0, ang_vel_error_sum_ = 0;
+  double original_return_ = 0;  // the episode's return under the unshaped reward
   std::vector<double> term_sums_, term_values_;
   StepProfile profile_;
 };

@@ -106,6 +106,12 @@ std::optional<RewardShapingBaseline> locomotion_shaping(const RewardsConfig& con
   return std::nullopt;
 }
 
+double original_reward(const std::vector<double>& values, const RewardsConfig& config) {
+  double total = 0;
+  for (double v : values) total += v;
+  return config.only_positive ? std::max(total, 0.0) : total;
+}
+
 double combine_rewards(const std::vector<RewardTerm>& terms, const std::vector<double>& values,
                        const RewardsConfig& config, double beta) {
   double total = 0;

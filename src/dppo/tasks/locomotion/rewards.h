@@ -43,6 +43,9 @@ std::vector<std::string> reward_term_names();
 double combine_rewards(const std::vector<RewardTerm>& terms, const std::vector<double>& values,
                        const RewardsConfig& config, double beta);
 
+// The reward of the terms' values without shaping (their sum, clipped at 0 when only_positive).
+double original_reward(const std::vector<double>& values, const RewardsConfig& config);
+
 // The paper's reward-shaping baseline of this config (PPO1 betas 0..2, PPO2 -0.25..0.25), if any.
 std::optional<RewardShapingBaseline> locomotion_shaping(const RewardsConfig& config);
 

@@ -52,6 +52,7 @@ Terrain obstacle_course(double resolution) {
   t.rows = t.cols = 1;
   t.tile_length = 28.0, t.tile_width = 10.0;
   t.column_types = {TerrainType::kFlat};
+  t.column_inverted = {false};
   t.origins = {{1.5, 0.0, 0.75}};
   return t;
 }

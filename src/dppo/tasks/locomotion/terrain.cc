@@ -116,12 +116,13 @@ void single_step(Tile& t, double height) {
 }
 
 // The tile of a type at a difficulty in [0, 1], following legged_gym's terrain parameters.
-void draw_tile(Tile& t, TerrainType type, double difficulty, const TerrainConfig& c, Rng64& rng) {
+void draw_tile(Tile& t, TerrainType type, bool inverted, double difficulty, const TerrainConfig& c,
+               Rng64& rng) {
   const double d = difficulty;
   const double step_height = 0.05 + 0.18 * d;
   switch (type) {
     case TerrainType::kSmoothSlope:
-      return slope(t, 0.4 * d, c.platform_size);
+      return slope(t, (inverted ? -0.4 : 0.4) * d, c.platform_size);
     case TerrainType::kRoughSlope:
       slope(t, 0.4 * d, c.platform_size);
       return add_noise(t, 0.05, c.vertical_scale, rng);
@@ -143,18 +144,19 @@ void draw_tile(Tile& t, TerrainType type, double difficulty, const TerrainConfig
 }
 
 // legged_gym's column assignment: column j takes the type whose cumulative proportion covers j /
-// cols
-TerrainType column_type(const TerrainConfig& c, int col) {
-  if (!c.type.empty()) return parse_terrain_type(c.type);
+// cols; smooth slopes in the first half of their share are inverted
+std::pair<TerrainType, bool> column_type(const TerrainConfig& c, int col) {
+  if (!c.type.empty()) return {parse_terrain_type(c.type), false};
   double total = 0;
   for (double p : c.proportions) total += p;
   const double choice = (col + 0.001) / c.cols * total;
   double cumulative = 0;
   for (int k = 0; k < static_cast<int>(c.proportions.size()); ++k) {
     cumulative += c.proportions[k];
-    if (choice < cumulative) return static_cast<TerrainType>(k);
+    if (choice < cumulative)
+      return {static_cast<TerrainType>(k), k == 0 && choice < 0.5 * cumulative};
   }
-  return TerrainType::kFlat;
+  return {TerrainType::kFlat, false};
 }
 
 }  // namespace
@@ -202,14 +204,16 @@ Terrain generate_terrain(const TerrainConfig& c, uint64_t seed) {
 
   Rng64 rng(seed);
   for (int col = 0; col < c.cols; ++col) {
-    const TerrainType type = column_type(c, col);
+    const auto [type, inverted] = column_type(c, col);
     terrain.column_types.push_back(type);
+    terrain.column_inverted.push_back(inverted);
   }
   terrain.origins.resize(static_cast<size_t>(c.rows) * c.cols);
   for (int row = 0; row < c.rows; ++row) {
     for (int col = 0; col < c.cols; ++col) {
       Tile tile{tn, tm, res, std::vector<float>(static_cast<size_t>(tn) * tm, 0.0f)};
-      draw_tile(tile, terrain.column_types[col], static_cast<double>(row) / c.rows, c, rng);
+      draw_tile(tile, terrain.column_types[col], terrain.column_inverted[col],
+                static_cast<double>(row) / c.rows, c, rng);
       float centre = -1e9f;
       for (int j = 0; j < tm; ++j) {
         for (int i = 0; i < tn; ++i) {

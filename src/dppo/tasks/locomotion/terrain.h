@@ -47,9 +47,12 @@ struct HeightField {
 
 struct Terrain {
   HeightField field;
-  int rows = 0, cols = 0;                      // levels x columns
-  double tile_length = 8, tile_width = 8;      // m, along x (levels) and y (columns)
-  std::vector<TerrainType> column_types;       // [cols]
+  int rows = 0, cols = 0;                  // levels x columns
+  double tile_length = 8, tile_width = 8;  // m, along x (levels) and y (columns)
+  std::vector<TerrainType> column_types;   // [cols]
+  // [cols] smooth-slope columns whose pyramid falls toward the centre (legged_gym inverts the
+  // first half of them); false elsewhere
+  std::vector<bool> column_inverted;
   std::vector<std::array<double, 3>> origins;  // [rows * cols] spawn point of each tile centre
 
   const std::array<double, 3>& origin(int row, int col) const { return origins[row * cols + col]; }

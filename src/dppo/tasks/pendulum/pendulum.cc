@@ -11,7 +11,11 @@ double wrap(double angle) { return std::remainder(angle, 2.0 * std::numbers::pi)
 }  // namespace
 
 EnvSpec PendulumEnv::spec() {
-  return {3, 1, -1, {"upright_share"}, "", {{"upright_share", "upright"}}};
+  return {.num_obs = 3,
+          .num_actions = 1,
+          .beta_column = -1,
+          .episode_metrics = {"upright_share"},
+          .report_columns = {{"upright_share", "upright"}}};
 }
 
 void PendulumEnv::reset(Rng& rng) {

@@ -6,8 +6,12 @@
 namespace dppo {
 
 EnvSpec RiskyBridgeEnv::spec() {
-  return {
-      3, 2, 2, {"took_bridge", "fell", "reached_goal"}, "fell", {{"took_bridge", "bridge_rate"}}};
+  return {.num_obs = 3,
+          .num_actions = 2,
+          .beta_column = 2,
+          .episode_metrics = {"took_bridge", "fell", "reached_goal"},
+          .fall_metric = "fell",
+          .report_columns = {{"took_bridge", "bridge_rate"}}};
 }
 
 RiskyBridgeEnv::RiskyBridgeEnv(const RiskyBridgeConfig& config, BetaRange beta_range,
