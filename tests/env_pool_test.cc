@@ -58,7 +58,9 @@ TEST(EnvPool, EndedEpisodesResetAtOnceAndKeepTheirFinalObservation) {
       EXPECT_EQ(obs[1], 1.f + t / length) << i << " at " << t;
       EXPECT_EQ(pool.terminated()[i], ended && i % 2 == 0);
       EXPECT_EQ(pool.timed_out()[i], ended && i % 2 == 1);
-      if (ended) EXPECT_EQ(pool.final_obs()[2 * i], static_cast<float>(length));
+      if (ended) {
+        EXPECT_EQ(pool.final_obs()[2 * i], static_cast<float>(length));
+      }
       EXPECT_EQ(pool.rewards()[i], static_cast<float>(t % length == 0 ? length : t % length));
     }
   }
@@ -90,7 +92,9 @@ TEST(ThreadPool, EveryIndexIsVisitedExactlyOnce) {
         ++blocks;
       });
       for (int i = 0; i < n; ++i) ASSERT_EQ(visits[i].load(), 1) << n << " " << i;
-      if (n > 0) EXPECT_GE(blocks, 1);
+      if (n > 0) {
+        EXPECT_GE(blocks, 1);
+      }
     }
   }
 }

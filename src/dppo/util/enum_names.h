@@ -26,9 +26,10 @@ struct EnumNames {
     for (const auto& [e, n] : entries) {
       if (n == text) return e;
     }
-    std::string list;
-    for (const auto& n : names()) list += (list.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("'" + std::string(text) + "' is not one of: " + list);
+    std::string message(1, '\'');
+    message.append(text).append("' is not one of:");
+    for (const auto& n : names()) message.append(message.back() == ':' ? " " : ", ").append(n);
+    throw std::invalid_argument(message);
   }
   std::vector<std::string> names() const {
     std::vector<std::string> out;
