@@ -15,17 +15,18 @@ mkdir -p "$runs" "$results"
 
 one_seed() {
   local s=$1 dir="$runs/wang_seed$1"
+  [ -f "$results/wang_seed$s.json" ] && return 0  # evaluated (possibly on another machine)
   if [ ! -f "$dir/checkpoint_400.pt" ]; then
     local resume=""
     [ -f "$dir/latest.pt" ] && resume="--resume"
     $dppo train --config configs/risky_bridge_wang.toml --set seed="$s" --threads 1 \
       --out "$dir" $resume > "$runs/wang_seed$s.log"
   fi
-  [ -f "$results/wang_seed$s.json" ] ||
-    $dppo eval --checkpoint "$dir/checkpoint_400.pt" --episodes 2000 --threads 1 \
-      --out "$results/wang_seed$s.json" > /dev/null
   # every 10th iteration of the metrics is enough to draw the training curve
   awk 'NR % 10 == 0' "$dir/metrics.jsonl" > "$results/wang_seed$s.metrics.jsonl"
+  $dppo eval --checkpoint "$dir/checkpoint_400.pt" --episodes 2000 --threads 1 \
+    --out "$results/wang_seed$s.json.tmp" > /dev/null
+  mv "$results/wang_seed$s.json.tmp" "$results/wang_seed$s.json"
 }
 
 for ((s = 1; s <= seeds; s += 2)); do

@@ -7,6 +7,7 @@ add_executable(dppo_tests ${DPPO_TEST_SOURCES} test_main.cc)
 target_link_libraries(dppo_tests PRIVATE dppo GTest::gtest)
 if(DPPO_WITH_VIZ)
   target_link_libraries(dppo_tests PRIVATE dppo_viz)
+  target_compile_definitions(dppo_tests PRIVATE DPPO_WITH_VIZ)
 endif()
 target_precompile_headers(dppo_tests REUSE_FROM dppo)
 target_compile_definitions(dppo_tests PRIVATE DPPO_CLI="$<TARGET_FILE:dppo_cli>"

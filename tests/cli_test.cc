@@ -157,8 +157,12 @@ TEST(Cli, BadInputGivesClearErrors) {
 }
 
 TEST(Cli, HelpExplainsEveryCommand) {
-  for (const char* command : {"train", "eval", "config", "export", "play", "record", "stepup"}) {
-    const auto r = run(std::string(command) + " --help");
+  std::vector<std::string> commands = {"train", "eval", "config", "export", "stepup"};
+#ifdef DPPO_WITH_VIZ
+  commands.insert(commands.end(), {"play", "record"});
+#endif
+  for (const auto& command : commands) {
+    const auto r = run(command + " --help");
     EXPECT_EQ(r.exit_code, 0);
     EXPECT_NE(r.output.find("--"), std::string::npos) << command;
   }
