@@ -127,6 +127,8 @@ void Loop::report(const std::vector<EpisodeRecord>& episodes, const UpdateStats&
                   double iteration_seconds, double update_seconds) {
   const EpisodeSummary summary = summarize(episodes, env_->spec().episode_metrics.size());
   if (summary.episodes > 0) last_mean_return_ = summary.mean_return;
+  // an iteration in which no episode ended has no episode statistics (null in metrics.jsonl)
+  const auto seen = [&](double value) { return summary.episodes > 0 ? value : std::nan(""); };
   const auto samples =
       static_cast<double>(int64_t{config_.runner.steps_per_env} * env_->num_envs());
   const double steps_per_second = samples / iteration_seconds;
@@ -137,18 +139,20 @@ void Loop::report(const std::vector<EpisodeRecord>& episodes, const UpdateStats&
       .add("steps_per_s", steps_per_second)
       .add("update_s", update_seconds)
       .add("episodes", summary.episodes)
-      .add("mean_return", summary.mean_return)
-      .add("mean_length", summary.mean_length)
-      .add("termination_rate", summary.termination_rate);
+      .add("mean_return", seen(summary.mean_return))
+      .add("mean_length", seen(summary.mean_length))
+      .add("termination_rate", seen(summary.termination_rate));
   for (const auto& [name, value] : stats) row.add(name, value);
   const auto& names = env_->spec().episode_metrics;
-  for (size_t m = 0; m < names.size(); ++m) row.add("episode/" + names[m], summary.metrics[m]);
+  for (size_t m = 0; m < names.size(); ++m) {
+    row.add("episode/" + names[m], seen(summary.metrics[m]));
+  }
   log_.write(row);
   if (!options_.print_progress) return;
   const double eta = (config_.runner.iterations - state_.iteration) * iteration_seconds;
   std::printf("it %5lld/%d | %7.0f steps/s | return %8.3f | len %6.1f",
               static_cast<long long>(state_.iteration), config_.runner.iterations, steps_per_second,
-              summary.mean_return, summary.mean_length);
+              seen(summary.mean_return), seen(summary.mean_length));
   for (const char* name : {"value_loss", "surrogate_loss", "entropy", "learning_rate"}) {
     const double value = stat(stats, name);
     if (!std::isnan(value)) std::printf(" | %s %.4g", name, value);
