@@ -4,13 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-namespace dppo {
+#include "dppo/tasks/locomotion/uniform.h"
 
-namespace {
-double uniform(Rng& rng, double low, double high) {
-  return std::uniform_real_distribution<double>(low, high)(rng);
-}
-}  // namespace
+namespace dppo {
 
 void RobotCommand::resample(const CommandsConfig& c, BetaRange betas,
                             const std::optional<double>& fixed_beta, bool evaluation, Rng& rng) {

@@ -1,12 +1,8 @@
 #include "dppo/tasks/locomotion/domain_randomization.h"
 
-namespace dppo {
+#include "dppo/tasks/locomotion/uniform.h"
 
-namespace {
-double uniform(Rng& rng, double low, double high) {
-  return std::uniform_real_distribution<double>(low, high)(rng);
-}
-}  // namespace
+namespace dppo {
 
 void add_randomized_models(std::vector<MjModelPtr>& models, const RobotIndex& index,
                            const DomainRandConfig& dr, uint64_t seed) {

@@ -12,6 +12,7 @@
 
 #include "dppo/tasks/locomotion/curriculum.h"
 #include "dppo/tasks/locomotion/domain_randomization.h"
+#include "dppo/tasks/locomotion/uniform.h"
 
 namespace dppo {
 
@@ -21,9 +22,6 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-double uniform(Rng& rng, double low, double high) {
-  return std::uniform_real_distribution<double>(low, high)(rng);
-}
 double yaw_of(const mjtNum* q) {  // quaternion w, x, y, z
   return std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
 }
