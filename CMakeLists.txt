@@ -25,9 +25,25 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(ONNX REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(Boost REQUIRED)
 
 file(GLOB_RECURSE DPPO_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/dppo/*.cc)
-list(FILTER DPPO_SOURCES EXCLUDE REGEX "src/dppo/viz/")
+list(FILTER DPPO_SOURCES EXCLUDE REGEX "src/dppo/viz/|tensorboard_writer.cc|util/files.cc")
+# TensorBoard event files: TensorBoard's messages (proto/tensorboard/event.proto) compiled by
+# protoc, and their writer, in a library of their own (no LibTorch, no precompiled header)
+add_library(dppo_events STATIC ${PROJECT_SOURCE_DIR}/src/dppo/runner/tensorboard_writer.cc
+                               ${PROJECT_SOURCE_DIR}/src/dppo/util/files.cc)
+set(DPPO_PROTO_OUT ${PROJECT_BINARY_DIR}/generated)  # gives generated/proto/tensorboard/*.pb.*
+file(MAKE_DIRECTORY ${DPPO_PROTO_OUT})
+protobuf_generate(TARGET dppo_events LANGUAGE cpp
+                  PROTOS ${PROJECT_SOURCE_DIR}/proto/tensorboard/event.proto
+                  IMPORT_DIRS ${PROJECT_SOURCE_DIR}/proto PROTOC_OUT_DIR ${DPPO_PROTO_OUT})
+target_include_directories(dppo_events PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+                                              $<INSTALL_INTERFACE:include>
+                                       PRIVATE ${DPPO_PROTO_OUT})
+target_link_libraries(dppo_events PUBLIC protobuf::libprotobuf PRIVATE Boost::headers)
+target_compile_options(dppo_events PRIVATE -Wall -Wextra -Wno-unused-parameter)
 # the robot model file is compiled into the library (no install paths to find at run time)
 set(DPPO_ROBOT_XML ${PROJECT_SOURCE_DIR}/src/dppo/tasks/locomotion/anymal_c.xml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DPPO_ROBOT_XML})
@@ -38,7 +54,8 @@ add_library(dppo::dppo ALIAS dppo)
 target_include_directories(dppo PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
                                        $<INSTALL_INTERFACE:include>)
 target_link_libraries(dppo PUBLIC ${TORCH_LIBRARIES} mujoco::mujoco tomlplusplus::tomlplusplus
-                                  Threads::Threads onnx onnx_proto nlohmann_json::nlohmann_json)
+                                  Threads::Threads onnx onnx_proto nlohmann_json::nlohmann_json
+                                  dppo_events)
 target_compile_options(dppo PUBLIC -Wall -Wextra -Wno-unused-parameter)
 # LibTorch headers cost ~15 s per file; one precompiled header serves the library, app and tests.
 target_precompile_headers(dppo PRIVATE <torch/torch.h>)

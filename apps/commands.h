@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dppo/config/train_config.h"
+#include "dppo/runner/checkpoint.h"
 
 namespace dppo::cli {
 
@@ -31,13 +32,18 @@ struct CheckpointOptions {
   std::string path() const;  // throws unless exactly one was given
 };
 
-void add_train_command(CLI::App& app, const std::atomic<bool>& stop_requested);
+// A checkpoint's policy with --set overrides applied to its config and --threads (0 = keep).
+LoadedPolicy load_for_evaluation(const std::string& path, const std::vector<std::string>& overrides,
+                                 int threads);
+
+void add_train_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_config_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 void add_play_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 void add_step_up_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
 
 // A command's callback: runs body; an exception becomes one "error: ..." line and exit code 1,
 // a nonzero result that exit code (both through CLI::RuntimeError).

@@ -48,6 +48,18 @@ std::string CheckpointOptions::path() const {
   return checkpoint.empty() ? run + "/latest.pt" : checkpoint;
 }
 
+LoadedPolicy load_for_evaluation(const std::string& path, const std::vector<std::string>& overrides,
+                                 int threads) {
+  auto loaded = load_policy(path);
+  for (const auto& o : overrides) apply_override(loaded.config, o);
+  validate(loaded.config);
+  if (threads > 0) {
+    loaded.config.env.num_threads = threads;
+    torch::set_num_threads(threads);
+  }
+  return loaded;
+}
+
 void run_command(const std::function<int()>& body) {
   int rc = 0;
   try {

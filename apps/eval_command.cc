@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "dppo/config/config_file.h"
 #include "dppo/eval/risk_sweep.h"
+#include "dppo/util/files.h"
 
 namespace dppo::cli {
 
@@ -24,13 +25,7 @@ struct EvalArgs {
 
 int run_eval(const EvalArgs& args) {
   const std::filesystem::path path = args.source.path();
-  auto loaded = load_policy(path);
-  for (const auto& o : args.overrides) apply_override(loaded.config, o);
-  validate(loaded.config);
-  if (args.threads > 0) {
-    loaded.config.env.num_threads = args.threads;
-    torch::set_num_threads(args.threads);
-  }
+  auto loaded = load_for_evaluation(path, args.overrides, args.threads);
   const RiskMetric metric = loaded.config.risk.metric;
   const auto betas = args.betas.empty() ? default_sweep_betas(loaded.config) : args.betas;
   std::cout << path.string() << ": " << algorithm_name(loaded.config) << " on "
@@ -38,10 +33,7 @@ int run_eval(const EvalArgs& args) {
             << sign_convention(metric) << "\n";
   const auto rows = risk_sweep(loaded, betas, args.episodes, args.seed);
   std::cout << format_table(rows);
-  if (!args.out.empty()) {
-    std::ofstream file(args.out);
-    if (!(file << to_json(rows))) throw std::runtime_error(args.out + ": cannot write");
-  }
+  if (!args.out.empty()) write_file_atomically(args.out, to_json(rows));
   return 0;
 }
 

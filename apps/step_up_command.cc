@@ -1,10 +1,10 @@
 // `dppo stepup`: the paper's step-up experiment on a trained locomotion policy.
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "commands.h"
 #include "dppo/eval/step_up.h"
+#include "dppo/util/files.h"
 
 namespace dppo::cli {
 
@@ -39,9 +39,7 @@ void add_step_up_command(CLI::App& app) {
       o.checkpoint = source->path();
       const auto rows = step_up_experiment(o);
       std::cout << format_step_up(rows);
-      if (!out->empty() && !(std::ofstream(*out) << step_up_json(rows))) {
-        throw std::runtime_error(*out + ": cannot write");
-      }
+      if (!out->empty()) write_file_atomically(*out, step_up_json(rows));
       return 0;
     });
   });

@@ -1,5 +1,10 @@
+#include <fcntl.h>
+#include <sys/file.h>
 #include <torch/torch.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -8,10 +13,52 @@
 #include "dppo/eval/risk_sweep.h"
 #include "dppo/runner/checkpoint.h"
 #include "dppo/runner/trainer.h"
+#include "dppo/util/files.h"
 
 namespace dppo::cli {
 
 namespace {
+
+std::atomic<bool> g_stop_requested{false};
+
+void on_signal(int) {
+  // first Ctrl-C / SIGTERM: finish the current step and exit with the last checkpoint; second:
+  // the default action
+  g_stop_requested = true;
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+// An exclusive lock on DIR/.lock for as long as this trainer runs: a second trainer on the same
+// directory is refused. The kernel drops the lock when the process ends, however it ends, so a
+// killed trainer never leaves a stale lock behind.
+class RunDirLock {
+ public:
+  explicit RunDirLock(const std::filesystem::path& dir) {
+    std::filesystem::create_directories(dir);
+    const auto path = dir / ".lock";
+    fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error(path.string() + ": cannot open the run lock");
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      char holder[32] = {};
+      const ssize_t n = pread(fd_, holder, sizeof holder - 1, 0);
+      close(fd_);
+      throw std::runtime_error(dir.string() + ": another dppo train (pid " +
+                               std::string(holder, n > 0 ? n : 0) +
+                               ") is writing into this run directory");
+    }
+    const std::string pid = std::to_string(getpid());
+    if (ftruncate(fd_, 0) != 0 || pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
+      // the pid only makes the message above friendlier; the lock holds without it
+    }
+  }
+  ~RunDirLock() { close(fd_); }
+  RunDirLock(const RunDirLock&) = delete;
+  RunDirLock& operator=(const RunDirLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 struct TrainArgs {
   ConfigOptions config;
@@ -20,8 +67,11 @@ struct TrainArgs {
   int eval_episodes = 0;
 };
 
-int run_train(const TrainArgs& args, const std::atomic<bool>& stop_requested) {
+int run_train(const TrainArgs& args) {
   const std::filesystem::path dir(args.out);
+  const RunDirLock lock(dir);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   const bool has_run = std::filesystem::exists(dir / "latest.pt");
   if (args.resume && !has_run) {
     throw std::runtime_error(args.out + ": no latest.pt to resume from");
@@ -35,7 +85,7 @@ int run_train(const TrainArgs& args, const std::atomic<bool>& stop_requested) {
   const TrainConfig config = args.config.resolve(args.resume ? (dir / "config.toml").string() : "");
   std::cout << "training " << config.task << " (" << algorithm_name(config) << ", "
             << sign_convention(config.risk.metric) << ") into " << args.out << "\n";
-  const TrainResult result = train(config, {dir, args.resume, &stop_requested, true});
+  const TrainResult result = train(config, {dir, args.resume, &g_stop_requested, true});
   if (result.interrupted) {
     std::cout << "interrupted: " << (dir / "latest.pt").string() << " holds iteration "
               << result.iterations << "; continue with --resume\n";
@@ -48,7 +98,7 @@ int run_train(const TrainArgs& args, const std::atomic<bool>& stop_requested) {
     const auto rows =
         risk_sweep(loaded, default_sweep_betas(config), args.eval_episodes, config.seed + 1000);
     std::cout << format_table(rows);
-    std::ofstream(dir / "risk_table.json") << to_json(rows);
+    write_file_atomically(dir / "risk_table.json", to_json(rows));
     std::cout << "table: " << (dir / "risk_table.json").string() << "\n";
   }
   return 0;
@@ -56,7 +106,7 @@ int run_train(const TrainArgs& args, const std::atomic<bool>& stop_requested) {
 
 }  // namespace
 
-void add_train_command(CLI::App& app, const std::atomic<bool>& stop_requested) {
+void add_train_command(CLI::App& app) {
   auto* command = app.add_subcommand(
       "train",
       "Train a policy. Writes DIR/config.toml, DIR/metrics.jsonl, DIR/latest.pt (every "
@@ -68,8 +118,7 @@ void add_train_command(CLI::App& app, const std::atomic<bool>& stop_requested) {
   command->add_option("--eval-episodes", args->eval_episodes,
                       "after training, print the risk-sweep table over this many episodes "
                       "per beta and write it to DIR/risk_table.json (0 = skip)");
-  command->callback(
-      [args, &stop_requested] { run_command([&] { return run_train(*args, stop_requested); }); });
+  command->callback([args] { run_command([&] { return run_train(*args); }); });
 }
 
 }  // namespace dppo::cli

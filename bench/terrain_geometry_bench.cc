@@ -1,4 +1,4 @@
-// Height field or boxes for stairs? The same pyramid stairs tile (legged_gym's stairs_up at a
+// Height field or boxes for stairs? The same pyramid stairs tile (stairs_down, a pyramid, at a
 // difficulty level) simulated as one MuJoCo height field (what the task uses) and as nested box
 // geoms on a plane, with the same robots and the same random joint targets:
 //   build/bench/terrain_geometry_bench [--robots 128] [--steps 2000] [--levels 2,5,9]
@@ -128,11 +128,11 @@ int main(int argc, char** argv) {
       return std::fprintf(stderr, "unknown option %s\n", flag.c_str()), 2;
   }
   TerrainConfig config;
-  config.type = "stairs_up";
+  config.type = "stairs_down";
   config.cols = 1;
   const ControlConfig control;
   std::printf(
-      "stairs_up, %d robots within +-%.1f m x %d sim steps, joint targets +-%.2f rad, "
+      "stairs_down, %d robots within +-%.1f m x %d sim steps, joint targets +-%.2f rad, "
       "%d box tiles, 1 thread\n",
       robots, spread, steps, noise, tiles);
   std::printf(

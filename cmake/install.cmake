@@ -3,7 +3,7 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(DPPO_INSTALL_TARGETS dppo dppo_cli)
+set(DPPO_INSTALL_TARGETS dppo dppo_events dppo_cli)
 if(DPPO_WITH_VIZ)
   list(APPEND DPPO_INSTALL_TARGETS dppo_viz)
 endif()

@@ -8,7 +8,11 @@ packages=(
   libtomlplusplus-dev libcli11-dev    # configs and command line
   nlohmann-json3-dev                  # JSON (tables, metrics, metadata)
   libonnx-dev libprotobuf-dev         # ONNX export and its checker
+  protobuf-compiler libboost-dev      # TensorBoard event messages (protoc), CRC-32C (Boost.CRC)
+  python3-protobuf python3-crc32c     # the tests read event files back independently
+  chromium                            # the report page is checked in a headless browser
   python3-torch                       # the export tests load TorchScript in Python too
+  python3-matplotlib                  # dppo report and experiments/ draw figures
   libgtest-dev libbenchmark-dev       # tests and benchmarks
   libglfw3-dev libegl-dev libgl-dev   # dppo play (window) and dppo record (no display)
   libegl-mesa0 libgl1-mesa-dri        # software OpenGL where there is no GPU

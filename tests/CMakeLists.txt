@@ -30,3 +30,9 @@ add_test(NAME Embedding.AddSubdirectoryConsumerConfigures
                  -DDPPO_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DDPPO_WITH_VIZ=OFF)
 set_tests_properties(Embedding.FindPackageConsumerBuildsAndRuns
                      Embedding.AddSubdirectoryConsumerConfigures PROPERTIES TIMEOUT 600)
+
+# the report page in a real browser (headless Chromium): every figure loads, the page is not blank
+add_test(NAME Report.PageLoadsInHeadlessChromium
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/report_test)
+set_tests_properties(Report.PageLoadsInHeadlessChromium PROPERTIES TIMEOUT 300)

@@ -117,6 +117,82 @@ TEST(Cli, SameSeedOneThreadGivesTheSameRun) {
   EXPECT_EQ(strip_time(read(a / "metrics.jsonl")), strip_time(read(b / "metrics.jsonl")));
 }
 
+// the iterations of a run's metrics log, in order
+std::vector<int> logged_iterations(const fs::path& metrics) {
+  std::vector<int> iterations;
+  std::ifstream f(metrics);
+  for (std::string line; std::getline(f, line);) {
+    const auto at = line.find("\"iteration\":");
+    iterations.push_back(at == std::string::npos ? -1 : std::atoi(line.c_str() + at + 12));
+  }
+  return iterations;
+}
+
+TEST(Cli, AKillBetweenTheMetricsRowAndTheCheckpointLeavesAConsistentRun) {
+  const auto dir = fresh_dir("kill_between");
+  auto r = run("train " + kTiny + "--set runner.iterations=3 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // as a kill leaves it: iteration 4's row written, its checkpoint not, a torn row after it
+  std::string metrics = read(dir / "metrics.jsonl");
+  const auto at = metrics.rfind("{\"iteration\":3,");
+  ASSERT_NE(at, std::string::npos) << metrics;
+  std::string row4 = metrics.substr(at);
+  row4.replace(0, 15, "{\"iteration\":4,");
+  std::ofstream(dir / "metrics.jsonl", std::ios::app) << row4 << "{\"iteration\":5,\"tot";
+  r = run("train --resume --set runner.iterations=5 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(logged_iterations(dir / "metrics.jsonl"), (std::vector<int>{1, 2, 3, 4, 5}));
+}
+
+TEST(Cli, ANumericallyExplodingRunStopsNamingTheTermAndKeepsFiniteCheckpoints) {
+  const auto dir = fresh_dir("explode");
+  const auto r = run("train " + kTiny +
+                     "--set ppo.schedule=fixed --set ppo.learning_rate=1 "
+                     "--set ppo.entropy_coef=100 --set ppo.max_grad_norm=1e9 "
+                     "--set runner.iterations=40 --out " +
+                     dir.string());
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("not finite"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("iteration "), std::string::npos) << r.output;
+  if (fs::exists(dir / "latest.pt")) {  // what was saved evaluates to finite numbers
+    const auto e = run("eval --checkpoint " + (dir / "latest.pt").string() + " --episodes 8");
+    EXPECT_EQ(e.exit_code, 0) << e.output;
+    EXPECT_EQ(e.output.find("nan"), std::string::npos) << e.output;
+  }
+}
+
+TEST(Cli, ASecondTrainerOnTheSameRunDirectoryIsRefused) {
+  const auto dir = fresh_dir("lock");
+  const std::string first =
+      std::string(DPPO_CLI) + " train " + kTiny + "--set runner.iterations=100000 --out " +
+      dir.string() + " > /dev/null 2>&1 & pid=$!; while [ ! -f " +
+      (dir / "metrics.jsonl").string() + " ]; do sleep 0.1; done; " + DPPO_CLI + " train " + kTiny +
+      "--out " + dir.string() + " 2>&1; echo rc=$?; kill -9 $pid; wait $pid 2>/dev/null";
+  const auto r = dppo::testing::run_shell(first);
+  EXPECT_NE(r.output.find("another dppo train"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("rc=1"), std::string::npos) << r.output;
+  // the killed trainer left no stale lock: resuming works
+  const auto resumed =
+      run("train --resume --set runner.iterations=" +
+          std::to_string(count_lines(dir / "metrics.jsonl") + 1) + " --out " + dir.string());
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+}
+
+TEST(Cli, EvalEndsPromptlyOnSigterm) {
+  const auto dir = fresh_dir("sigterm");
+  ASSERT_EQ(run("train " + kTiny + "--set runner.iterations=1 --out " + dir.string()).exit_code, 0);
+  // an evaluation of many episodes, stopped one second in: it must be gone within a second
+  const std::string command =
+      std::string(DPPO_CLI) + " eval --run " + dir.string() +
+      " --episodes 200000 > /dev/null 2>&1 & pid=$!; sleep 1; "
+      "kill -0 $pid 2>/dev/null || echo finished-early; kill -TERM $pid; "
+      "for i in $(seq 10); do kill -0 $pid 2>/dev/null || { echo gone; exit 0; }; sleep 0.1; "
+      "done; echo alive; kill -9 $pid";
+  const auto r = dppo::testing::run_shell(command);
+  EXPECT_EQ(r.output.find("finished-early"), std::string::npos) << "make the evaluation longer";
+  EXPECT_NE(r.output.find("gone"), std::string::npos) << r.output;
+}
+
 TEST(Cli, InterruptKeepsTheLastCheckpointAndResumes) {
   const auto dir = fresh_dir("interrupt");
   const std::string command = std::string(DPPO_CLI) + " train " + kTiny +

@@ -2,12 +2,14 @@
 #include <gtest/gtest.h>
 #include <onnx/checker.h>
 #include <onnx/onnx_pb.h>
+#include <sys/stat.h>
 #include <torch/script.h>
 #include <torch/torch.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -196,6 +198,38 @@ TEST(RuntimeLoader, RejectsTruncatedCorruptedAndWrongVersionFiles) {
   std::memcpy(version.data() + version.size() - 4, &sum, 4);
   EXPECT_NE(load_error(version).find("version 2"), std::string::npos) << load_error(version);
   EXPECT_NE(load_error({'x', 'y'}).find("magic"), std::string::npos);
+}
+
+TEST(RuntimeLoader, RejectsNonFiniteOrHugeNormalisersWithAValidChecksum) {
+  const auto path = temp_dir() / "normaliser.bin";
+  for (const float bad : {std::nanf(""), std::numeric_limits<float>::infinity(), 1e38f}) {
+    for (const bool in_scale : {false, true}) {
+      ExportedPolicy exported = extract_policy(random_policy("elu"), false);
+      (in_scale ? exported.scale : exported.mean)[3] = bad;
+      write_runtime_file(exported, path.string());  // written with a valid checksum
+      try {
+        runtime::Policy::load(path.string());
+        ADD_FAILURE() << "loaded a normaliser holding " << bad;
+      } catch (const std::runtime_error& e) {
+        const std::string expected = in_scale ? "normaliser scale [3]" : "normaliser mean [3]";
+        EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+      }
+    }
+  }
+  // a directory or a FIFO is refused by name before it is opened
+  for (const auto& special : {temp_dir(), temp_dir() / "policy.fifo"}) {
+    if (special.extension() == ".fifo") {
+      std::filesystem::remove(special);
+      ASSERT_EQ(mkfifo(special.c_str(), 0600), 0);
+    }
+    try {
+      runtime::Policy::load(special.string());
+      ADD_FAILURE() << special;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(special.string()), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(RuntimeLoader, FuzzedFilesAreRejectedWithoutCrashing) {

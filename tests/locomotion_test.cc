@@ -17,7 +17,7 @@ namespace {
 TerrainConfig small_terrain() {
   TerrainConfig c;
   c.rows = 3, c.cols = 8;
-  c.proportions = {1, 1, 1, 1, 1, 1, 1, 1};  // one column per type
+  c.proportions = {1, 1, 1, 1, 1, 1, 1, 1};  // one column per type (8 shares: no flat)
   return c;
 }
 
@@ -47,6 +47,8 @@ TEST(Terrain, DefaultMixHasThePapersSevenTypesAndInvertedSlopes) {
   std::set<TerrainType> types(t.column_types.begin(), t.column_types.end());
   EXPECT_EQ(types.size(), 7u);
   EXPECT_FALSE(types.count(TerrainType::kFlat));
+  EXPECT_FALSE(types.count(TerrainType::kSteppingStones));
+  EXPECT_TRUE(types.count(TerrainType::kPit));
   // the smooth slopes: the first rises toward its centre, the second falls toward it
   std::vector<int> smooth;
   for (int col = 0; col < t.cols; ++col) {
@@ -71,14 +73,22 @@ TEST(Terrain, IsDeterministicAndFollowsLeggedGymsParameters) {
   EXPECT_NE(a.field.heights, generate_terrain(c, 4).field.heights);
   ASSERT_EQ(a.column_types.size(), 8u);
   EXPECT_EQ(a.column_types[2], TerrainType::kStairsUp);
-  EXPECT_EQ(a.column_types[7], TerrainType::kFlat);
-  // stairs up on level 2 of 3: steps of 0.05 + 0.18 * 2/3 = 0.17 m every 0.31 m toward the centre
+  EXPECT_EQ(a.column_types[7], TerrainType::kPit);
+  // stairs up on level 2 of 3 (legged_gym's sign): leaving the centre, steps of
+  // 0.05 + 0.18 * 2/3 = 0.17 m every 0.31 m lead up to the tile's edge
   const auto& o = a.origin(2, 2);
   const double outer = a.field.height_at(o[0] - 3.9, o[1]);
   const double next = a.field.height_at(o[0] - 3.9 + 0.31 + 0.05, o[1]);
-  EXPECT_NEAR(next - outer, 0.17, 0.005 + 1e-6);
+  EXPECT_NEAR(outer - next, 0.17, 0.005 + 1e-6);
   EXPECT_NEAR(o[2], a.field.height_at(o[0], o[1]), 1e-6);  // spawn on the platform
-  EXPECT_GT(o[2], 1.0);
+  EXPECT_LT(o[2], -1.0);
+  const auto& down = a.origin(2, 3);  // stairs down: the centre is the top
+  EXPECT_GT(down[2], 1.0);
+  // a pit of level 2 of 3: a 4 m platform 0.667 m deep, the wall 2 m from the centre
+  const auto& pit = a.origin(2, 7);
+  EXPECT_NEAR(pit[2], -0.665, 0.005);
+  EXPECT_NEAR(a.field.height_at(pit[0] + 1.9, pit[1]), pit[2], 1e-6);
+  EXPECT_NEAR(a.field.height_at(pit[0] + 2.1, pit[1]), 0.0, 1e-6);
   // a gap tile of the hardest level has a 1 m deep ring around its platform
   const auto& g = a.origin(2, 6);
   EXPECT_NEAR(a.field.height_at(g[0] + 1.5 + 0.3, g[1]), -1.0, 1e-6);

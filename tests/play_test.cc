@@ -172,8 +172,10 @@ TEST(Scenes, StepAndTerrainScenes) {
   EXPECT_NEAR(
       f.height_at(step.start.x + 1.5, step.start.y) - f.height_at(step.start.x, step.start.y), 0.41,
       1e-6);
-  const PlayScene stairs = make_play_scene("stairs_up:9", TerrainConfig{}, 1);
+  const PlayScene stairs = make_play_scene("stairs_down:9", TerrainConfig{}, 1);
   EXPECT_GT(stairs.terrain->field.height_at(stairs.start.x, stairs.start.y), 1.0);
+  const PlayScene pit = make_play_scene("pit:4", TerrainConfig{}, 1);
+  EXPECT_NEAR(pit.terrain->field.height_at(pit.start.x, pit.start.y), -0.4, 1e-6);
   EXPECT_FALSE(make_play_scene("flat", TerrainConfig{}, 1).terrain);
   for (const char* bad : {"moon", "stairs_up:12", "step:high", "stairs_up:2.5"}) {
     EXPECT_THROW(make_play_scene(bad, TerrainConfig{}, 1), std::invalid_argument) << bad;
@@ -233,6 +235,31 @@ TEST(RiskSweep, EvaluatesAtThePenaltiesTrainingReached) {
   ASSERT_LT(trained, 0.0);
   // the curriculum starts the torque penalty at a quarter of its weight
   EXPECT_NEAR(fresh / trained, loaded.config.locomotion.rewards.penalty_start, 2e-3);
+}
+
+TEST(RiskSweep, ReportsStandardErrorsOverTheEpisodes) {
+  auto loaded = load_policy(flat_checkpoint());
+  // an untrained robot, pushed and randomised for 3 s: about half of them fall
+  loaded.config.locomotion.episode_length = 3.0;
+  loaded.config.locomotion.eval_randomize = true;
+  const int n = 100;
+  const auto rows = risk_sweep(loaded, {0.0}, n, 3);
+  ASSERT_EQ(rows.size(), 1u);
+  const RiskSweepRow& r = rows[0];
+  const auto se = [&](const std::string& name) {
+    for (const auto& [key, value] : r.standard_errors)
+      if (key == name) return value;
+    return -1.0;
+  };
+  // falls are 0 / 1 per episode: the standard error of their mean is sqrt(p (1 - p) / (n - 1))
+  const double p = r.fall_rate;
+  ASSERT_GT(p, 0.0);
+  ASSERT_LT(p, 1.0);
+  EXPECT_NEAR(se("fall_rate"), std::sqrt(p * (1 - p) / (n - 1)), 1e-9);
+  EXPECT_GT(se("mean_return"), 0.0);
+  EXPECT_GT(se("lin_vel_error"), 0.0);
+  const auto json = nlohmann::json::parse(to_json(rows));
+  EXPECT_DOUBLE_EQ(json[0]["fall_rate_se"].get<double>(), se("fall_rate"));
 }
 
 }  // namespace

@@ -9,26 +9,44 @@
 
 #include "dppo/algo/ppo.h"
 #include "dppo/runner/checkpoint.h"
+#include "dppo/tasks/registry.h"
 
 namespace dppo::testing {
 
-// A real (untrained) quadruped policy checkpoint.
-inline std::filesystem::path flat_checkpoint() {
-  // per process: ctest runs the tests of this file in parallel processes
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("dppo_viz_test_" + std::to_string(getpid()));
+// An untrained policy of `config`'s task, saved once per process as `name` (ctest runs the tests
+// of a file in parallel processes).
+inline std::filesystem::path untrained_checkpoint(const TrainConfig& config,
+                                                  const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("dppo_test_policies_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
-  const auto path = dir / "flat.pt";
+  const auto path = dir / name;
   if (std::filesystem::exists(path)) return path;
+  const EnvSpec spec = make_task(config, {}, 1)->spec();
+  torch::manual_seed(0);
+  ActorCritic policy(
+      PolicyShape{spec.num_obs, spec.num_actions, spec.beta_column, config.critic.outputs()},
+      config.policy);
+  Ppo ppo(policy, config.ppo, config.critic, config.risk.metric, 1, 1, 1);
+  save_checkpoint(path, config, ppo, {});
+  return path;
+}
+
+// A real (untrained) quadruped policy checkpoint, flat ground.
+inline std::filesystem::path flat_checkpoint() {
   TrainConfig config;
   config.task = "locomotion_flat";
   config.critic.num_quantiles = 16;
   config.policy.actor_hidden = config.policy.critic_hidden = {32};
-  torch::manual_seed(0);
-  ActorCritic policy(PolicyShape{49, 12, 48, config.critic.outputs()}, config.policy);
-  Ppo ppo(policy, config.ppo, config.critic, config.risk.metric, 1, 1, 1);
-  save_checkpoint(path, config, ppo, {});
-  return path;
+  return untrained_checkpoint(config, "flat.pt");
+}
+
+// A real (untrained) risky_bridge policy checkpoint, small networks.
+inline std::filesystem::path bridge_checkpoint() {
+  TrainConfig config;
+  config.critic.num_quantiles = 8;
+  config.policy.actor_hidden = config.policy.critic_hidden = {16};
+  return untrained_checkpoint(config, "bridge.pt");
 }
 
 }  // namespace dppo::testing

@@ -6,6 +6,7 @@
 
 #include <torch/torch.h>
 
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,6 +21,12 @@ struct EnvStep {
   torch::Tensor terminated;  // [E] 1 = ended in a terminal state
   torch::Tensor timed_out;   // [E] 1 = cut by its time limit (to be bootstrapped)
   torch::Tensor final_obs;   // [E, O] raw last observation of the episodes that ended
+};
+
+// An update met a non-finite loss, gradient or parameter: it names the term. The update stops
+// before applying the bad step, so nothing non-finite reaches a checkpoint.
+struct NumericalError : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 // Named scalars of one update, logged in this order.

@@ -2,6 +2,9 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
+#include <cmath>
+#include <string>
+
 #include "dppo/algo/returns.h"
 #include "dppo/algo/sr_lambda.h"
 #include "dppo/algo/value_losses.h"
@@ -171,6 +174,25 @@ void Ppo::adapt_learning_rate(const torch::Tensor& old_means, const torch::Tenso
   }
 }
 
+namespace {
+
+void require_finite(double value, const char* term, int epoch, int minibatch) {
+  if (std::isfinite(value)) return;
+  throw NumericalError(std::string(term) + " is not finite (" + std::to_string(value) + ", epoch " +
+                       std::to_string(epoch + 1) + ", minibatch " + std::to_string(minibatch + 1) +
+                       "); the step was not applied");
+}
+
+void require_finite_parameters(const ActorCritic& policy) {
+  for (const auto& item : policy->named_parameters()) {
+    if (!torch::isfinite(item.value()).all().item().toBool()) {
+      throw NumericalError("parameter " + item.key() + " is not finite after the update");
+    }
+  }
+}
+
+}  // namespace
+
 UpdateStats Ppo::optimize(const Rollout& r, torch::Generator& generator) {
   const auto obs = flat(r.obs), actions = flat(r.actions), old_log_probs = flat(r.log_probs);
   const auto old_means = flat(r.means), advantages = flat(r.advantages);
@@ -202,19 +224,27 @@ UpdateStats Ppo::optimize(const Rollout& r, torch::Generator& generator) {
                                      targets.index_select(0, index), generator);
 
       const auto loss = surrogate + ppo_.value_coef * v_loss - ppo_.entropy_coef * entropy;
+      const double surrogate_value = surrogate.item<double>(), value = v_loss.item<double>();
+      const double entropy_value = entropy.item<double>();
+      require_finite(surrogate_value, "the surrogate loss", epoch, m);
+      require_finite(value, "the value loss", epoch, m);
+      require_finite(entropy_value, "the entropy", epoch, m);
       optimizer_.zero_grad();
       loss.backward();
-      torch::nn::utils::clip_grad_norm_(policy_->parameters(), ppo_.max_grad_norm);
+      const double grad_norm =
+          torch::nn::utils::clip_grad_norm_(policy_->parameters(), ppo_.max_grad_norm);
+      require_finite(grad_norm, "the gradient norm", epoch, m);
       optimizer_.step();
 
-      surrogate_sum += surrogate.item<double>();
-      value_sum += v_loss.item<double>();
-      entropy_sum += entropy.item<double>();
+      surrogate_sum += surrogate_value;
+      value_sum += value;
+      entropy_sum += entropy_value;
       kl_sum += kl;
       clip_sum += ((ratio - 1).abs() > ppo_.clip).to(torch::kFloat).mean().item<double>();
       ++updates;
     }
   }
+  require_finite_parameters(policy_);
   const double n = std::max(updates, 1);
   return {{"surrogate_loss", surrogate_sum / n}, {"value_loss", value_sum / n},
           {"entropy", entropy_sum / n},          {"kl", kl_sum / n},

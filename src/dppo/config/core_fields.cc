@@ -54,6 +54,8 @@ std::vector<Field> core_fields(TrainConfig& c) {
       {"runner.save_interval", &c.runner.save_interval, "iterations between numbered checkpoints",
        1, 1e9},
       {"runner.torch_threads", &c.runner.torch_threads, "LibTorch threads, 0 = all cores", 0, 256},
+      {"runner.tensorboard", &c.runner.tensorboard,
+       "write TensorBoard event files (events.out.tfevents.*) beside metrics.jsonl"},
   };
 }
 

@@ -25,6 +25,7 @@ struct RunnerConfig {
   int steps_per_env = 32;  // rollout length per iteration
   int save_interval = 50;  // iterations between numbered checkpoints (latest.pt is every iteration)
   int torch_threads = 0;   // 0 = all cores
+  bool tensorboard = true;  // TensorBoard event files in the run directory
 };
 
 struct TrainConfig {

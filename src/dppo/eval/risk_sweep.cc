@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -53,13 +54,34 @@ double metric_or(const EnvSpec& spec, const EpisodeSummary& s, const std::string
   return fallback;
 }
 
+// Standard error of the mean of the episodes' metric `name` (of `fallback` where the task has
+// no such metric): sample standard deviation / sqrt(n).
+template <typename Fallback>
+double standard_error(const EnvSpec& spec, const std::vector<EpisodeRecord>& episodes,
+                      const std::string& name, Fallback fallback) {
+  const auto& names = spec.episode_metrics;
+  const auto it = std::find(names.begin(), names.end(), name);
+  std::vector<double> values;
+  for (const auto& e : episodes) {
+    values.push_back(it == names.end() ? fallback(e) : e.metrics[it - names.begin()]);
+  }
+  const double n = static_cast<double>(values.size());
+  if (n < 2) return std::nan("");
+  double mean = 0, squares = 0;
+  for (double v : values) mean += v / n;
+  for (double v : values) squares += (v - mean) * (v - mean);
+  return std::sqrt(squares / (n - 1) / n);
+}
+
 RiskSweepRow make_row(const TrainConfig& config, double beta, const EnvSpec& spec,
-                      const EpisodeSummary& s) {
-  RiskSweepRow row{.algorithm = algorithm_name(config),
-                   .metric = to_string(config.risk.metric),
-                   .beta = beta,
-                   .episodes = s.episodes,
-                   .mean_length = s.mean_length};
+                      const std::vector<EpisodeRecord>& episodes) {
+  const EpisodeSummary s = summarize(episodes, spec.episode_metrics.size());
+  RiskSweepRow row;
+  row.algorithm = algorithm_name(config);
+  row.metric = to_string(config.risk.metric);
+  row.beta = beta;
+  row.episodes = s.episodes;
+  row.mean_length = s.mean_length;
   row.fall_rate = metric_or(spec, s, spec.fall_metric, s.termination_rate);
   row.training_return = s.mean_return;
   row.mean_return = metric_or(spec, s, spec.return_metric, s.mean_return);
@@ -68,6 +90,16 @@ RiskSweepRow make_row(const TrainConfig& config, double beta, const EnvSpec& spe
   }
   for (size_t m = 0; m < spec.episode_metrics.size(); ++m) {
     row.task_metrics.emplace_back(spec.episode_metrics[m], s.metrics[m]);
+  }
+  const auto none = [](const EpisodeRecord&) { return std::nan(""); };
+  row.standard_errors = {
+      {"mean_return", standard_error(spec, episodes, spec.return_metric,
+                                     [](const EpisodeRecord& e) { return e.episode_return; })},
+      {"fall_rate", standard_error(spec, episodes, spec.fall_metric, [](const EpisodeRecord& e) {
+         return e.terminated ? 1.0 : 0.0;
+       })}};
+  for (const auto& c : spec.report_columns) {
+    row.standard_errors.emplace_back(c.column, standard_error(spec, episodes, c.metric, none));
   }
   return row;
 }
@@ -97,10 +129,9 @@ std::vector<RiskSweepRow> risk_sweep(LoadedPolicy& loaded, const std::vector<dou
   for (double beta : betas) {
     // the same seed for every beta: differences come from the policy, not from the gusts drawn
     const auto [spec, records] = run_episodes(loaded, beta, episodes, seed);
-    const EpisodeSummary s = summarize(records, spec.episode_metrics.size());
     const bool has_beta = spec.beta_column >= 0;
     const double shown = has_beta ? beta : neutral_beta(loaded.config.risk.metric);
-    rows.push_back(make_row(loaded.config, shown, spec, s));
+    rows.push_back(make_row(loaded.config, shown, spec, records));
     if (!has_beta) break;  // a task without beta: one row says it all
   }
   return rows;
@@ -144,6 +175,7 @@ std::string to_json(const std::vector<RiskSweepRow>& rows) {
     for (const auto& [name, value] : r.columns) row[name] = value;
     row["mean_length"] = r.mean_length;
     for (const auto& [name, value] : r.task_metrics) row[name] = value;
+    for (const auto& [name, value] : r.standard_errors) row[name + "_se"] = value;
     all.push_back(std::move(row));
   }
   return json_text(all);

@@ -22,6 +22,9 @@ struct RiskSweepRow {
   double fall_rate = 0;  // the task's fall metric, else the early-termination rate
   std::vector<std::pair<std::string, double>> columns;       // the task's report columns
   std::vector<std::pair<std::string, double>> task_metrics;  // every episode metric's mean
+  // standard errors of the mean over the episodes of mean_return, fall_rate and each report
+  // column (confidence bands across evaluation spawns); JSON keys "<name>_se"
+  std::vector<std::pair<std::string, double>> standard_errors;
 
   double task_metric(const std::string& name) const;  // NaN where the task has none
 };

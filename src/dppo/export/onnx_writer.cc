@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "dppo/export/exported_policy.h"
+#include "dppo/util/files.h"
 
 namespace dppo {
 
@@ -178,8 +179,9 @@ void write_onnx(const ExportedPolicy& p, const std::string& path) {
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("ONNX checker rejected the model: ") + e.what());
   }
-  std::ofstream file(path, std::ios::binary);
-  if (!model.SerializeToOstream(&file)) throw std::runtime_error(path + ": cannot write ONNX");
+  std::string bytes;
+  if (!model.SerializeToString(&bytes)) throw std::runtime_error(path + ": cannot encode ONNX");
+  write_file_atomically(path, bytes);
 }
 
 }  // namespace dppo

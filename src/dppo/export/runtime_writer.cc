@@ -5,6 +5,7 @@
 
 #include "dppo/export/exported_policy.h"
 #include "dppo/runtime/policy_runtime.h"
+#include "dppo/util/files.h"
 
 namespace dppo {
 
@@ -50,10 +51,7 @@ void write_runtime_file(const ExportedPolicy& policy, const std::string& path) {
     w.floats(layer.bias);
   }
   w.u32(runtime::fnv1a(w.bytes.data(), w.bytes.size()));
-  std::ofstream file(path, std::ios::binary);
-  if (!file.write(reinterpret_cast<const char*>(w.bytes.data()), w.bytes.size())) {
-    throw std::runtime_error(path + ": cannot write runtime policy");
-  }
+  write_file_atomically(path, std::string(w.bytes.begin(), w.bytes.end()));
 }
 
 }  // namespace dppo

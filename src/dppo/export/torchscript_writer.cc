@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "dppo/export/exported_policy.h"
+#include "dppo/util/files.h"
 #include "dppo/util/json.h"
 
 namespace dppo {
@@ -62,7 +63,9 @@ void write_torchscript(const ExportedPolicy& p, const std::string& path) {
               mlp_script(module, p.critic, "critic", p.activation) + "    return x\n";
   }
   module.define(script);
-  module.save(path);
+  std::ostringstream bytes;
+  module.save(bytes);
+  write_file_atomically(path, bytes.str());
 }
 
 }  // namespace dppo

@@ -1,8 +1,11 @@
 #include "dppo/runner/checkpoint.h"
 
+#include <cstdio>
+#include <sstream>
 #include <stdexcept>
 
 #include "dppo/config/config_file.h"
+#include "dppo/util/files.h"
 
 namespace dppo {
 
@@ -24,12 +27,23 @@ torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const std::st
   return t;
 }
 
+// Checkpoints are sealed (util/files.h): a damaged file is rejected before LibTorch parses any
+// of it. Files written before seals existed (a bare LibTorch zip) still load, unverified.
 void open_archive(torch::serialize::InputArchive& archive, const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) {
     throw std::runtime_error(path.string() + ": checkpoint not found");
   }
+  std::string bytes = read_regular_file(path);
+  if (is_sealed(bytes)) {
+    bytes = unseal(bytes, path);
+  } else if (bytes.rfind("PK", 0) == 0) {
+    std::fprintf(stderr, "warning: %s has no checksum (written before dppo sealed checkpoints)\n",
+                 path.c_str());
+  } else {
+    throw std::runtime_error(path.string() + ": not a dppo checkpoint (no DPPOSEAL header)");
+  }
   try {
-    archive.load_from(path.string());
+    archive.load_from(bytes.data(), bytes.size());
   } catch (const c10::Error& e) {
     throw std::runtime_error(path.string() + ": not a dppo checkpoint (cannot read archive)");
   }
@@ -76,11 +90,9 @@ void save_checkpoint(const std::filesystem::path& path, const TrainConfig& confi
   archive.write("elapsed_seconds", torch::tensor(state.elapsed_seconds, torch::kFloat64));
   archive.write("env_state",
                 torch::tensor(at::ArrayRef<int64_t>(state.env_state), torch::kLong).clone());
-  // write beside, then rename over: readers see the old file or the new one, never half of one
-  auto temporary = path;
-  temporary += ".tmp";
-  archive.save_to(temporary.string());
-  std::filesystem::rename(temporary, path);
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  write_file_atomically(path, seal(bytes.str()));
 }
 
 TrainingState restore_checkpoint(const std::filesystem::path& path, Algorithm& algorithm) {

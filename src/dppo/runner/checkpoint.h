@@ -1,5 +1,6 @@
 // Checkpoints: everything a run needs to continue or to be evaluated, in one LibTorch archive,
-// written atomically (temporary file + rename) so an interrupted write never replaces a good one.
+// sealed with a checksum that is verified before anything is parsed, and written atomically so
+// an interrupted write never replaces a good one.
 #pragma once
 
 #include <torch/torch.h>

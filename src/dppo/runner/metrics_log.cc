@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dppo/util/files.h"
 #include "dppo/util/json.h"
 
 namespace dppo {
@@ -16,7 +17,11 @@ MetricsRow& MetricsRow::add(const std::string& key, double value) {
 
 std::string MetricsRow::json() const {
   Json row = Json::object();
-  for (const auto& [key, value] : fields_) row[key] = value;  // non-finite values become null
+  for (const auto& [key, value] : fields_) {
+    // counts print as integers ("iteration":3), non-finite values become null
+    const bool whole = std::isfinite(value) && value == std::floor(value) && std::abs(value) < 1e15;
+    row[key] = whole ? Json(static_cast<int64_t>(value)) : Json(value);
+  }
   return row.dump();
 }
 
@@ -27,6 +32,18 @@ MetricsLog::MetricsLog(const std::filesystem::path& path, bool append) {
 }
 
 void MetricsLog::write(const MetricsRow& row) { file_ << row.json() << "\n" << std::flush; }
+
+void keep_rows_through(const std::filesystem::path& path, int64_t iteration) {
+  if (!std::filesystem::exists(path)) return;
+  std::istringstream lines(read_regular_file(path));
+  std::string kept;
+  for (std::string line; std::getline(lines, line);) {
+    const Json row = Json::parse(line, nullptr, /*allow_exceptions=*/false);
+    if (row.is_discarded() || !row.contains("iteration")) continue;  // torn by a kill
+    if (row["iteration"].get<int64_t>() <= iteration) kept += line + "\n";
+  }
+  write_file_atomically(path, kept);
+}
 
 EpisodeSummary summarize(const std::vector<EpisodeRecord>& episodes, size_t num_metrics) {
   EpisodeSummary s;

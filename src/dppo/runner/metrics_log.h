@@ -16,6 +16,7 @@ class MetricsRow {
  public:
   MetricsRow& add(const std::string& key, double value);
   std::string json() const;
+  const std::vector<std::pair<std::string, double>>& fields() const { return fields_; }
 
  private:
   std::vector<std::pair<std::string, double>> fields_;
@@ -29,6 +30,10 @@ class MetricsLog {
  private:
   std::ofstream file_;
 };
+
+// Rewrites the log at `path` (atomically) without the rows of iterations after `iteration` and
+// without a torn last line; a missing file is left missing.
+void keep_rows_through(const std::filesystem::path& path, int64_t iteration);
 
 struct EpisodeSummary {
   int64_t episodes = 0;

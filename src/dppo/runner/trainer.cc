@@ -6,13 +6,16 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 
 #include "dppo/algo/ppo.h"
 #include "dppo/config/config_file.h"
 #include "dppo/runner/checkpoint.h"
 #include "dppo/runner/env_tensors.h"
 #include "dppo/runner/metrics_log.h"
+#include "dppo/runner/tensorboard_writer.h"
 #include "dppo/tasks/registry.h"
+#include "dppo/util/files.h"
 
 namespace dppo {
 
@@ -36,8 +39,7 @@ class Loop {
       : config_(config),
         options_(options),
         env_(make_task(config, {}, config.env.num_envs)),
-        algorithm_(make_algorithm(config, env_->spec(), env_->num_envs())),
-        log_(options.run_dir / "metrics.jsonl", options.resume) {}
+        algorithm_(make_algorithm(config, env_->spec(), env_->num_envs())) {}
 
   TrainResult run();
 
@@ -47,6 +49,7 @@ class Loop {
   torch::Tensor observations() const {
     return view_rows(env_->obs(), env_->num_envs(), env_->spec().num_obs);
   }
+  UpdateStats update();
   void save(const std::filesystem::path& path);
   void report(const std::vector<EpisodeRecord>& episodes, const UpdateStats& stats,
               double iteration_seconds, double update_seconds);
@@ -55,7 +58,8 @@ class Loop {
   TrainOptions options_;
   std::unique_ptr<VecEnv> env_;
   std::unique_ptr<Algorithm> algorithm_;
-  MetricsLog log_;
+  std::optional<MetricsLog> log_;  // opened once the resumed iteration is known
+  std::optional<TensorBoardWriter> tensorboard_;
   TrainingState state_;
   double last_mean_return_ = 0;
 };
@@ -76,6 +80,21 @@ bool Loop::collect(std::vector<EpisodeRecord>& episodes) {
   return true;
 }
 
+// The algorithm's update; a numerical failure stops the run before anything is saved, so the
+// last checkpoint stays the last good state.
+UpdateStats Loop::update() {
+  try {
+    return algorithm_->update(observations());
+  } catch (const NumericalError& e) {
+    const std::string kept = state_.iteration == 0
+                                 ? "nothing was saved"
+                                 : (options_.run_dir / "latest.pt").string() + " keeps iteration " +
+                                       std::to_string(state_.iteration);
+    throw NumericalError("iteration " + std::to_string(state_.iteration + 1) + ": " + e.what() +
+                         "; " + kept);
+  }
+}
+
 void Loop::save(const std::filesystem::path& path) {
   state_.env_state = env_->curriculum_state();
   save_checkpoint(path, config_, *algorithm_, state_);
@@ -85,7 +104,13 @@ TrainResult Loop::run() {
   std::filesystem::create_directories(options_.run_dir);
   const auto latest = options_.run_dir / "latest.pt";
   if (options_.resume) state_ = restore_checkpoint(latest, *algorithm_);
-  std::ofstream(options_.run_dir / "config.toml") << to_toml(config_);
+  write_file_atomically(options_.run_dir / "config.toml", to_toml(config_));
+  // each iteration's metrics row is written before its checkpoint: rows a kill left beyond the
+  // checkpoint are dropped, so the log holds iterations 1..k exactly once
+  const auto metrics = options_.run_dir / "metrics.jsonl";
+  if (options_.resume) keep_rows_through(metrics, state_.iteration);
+  log_.emplace(metrics, options_.resume);
+  if (config_.runner.tensorboard) tensorboard_.emplace(options_.run_dir);
   // a resumed run starts fresh episodes, seeded by where it resumes
   if (options_.resume && !state_.env_state.empty()) {
     env_->restore_curriculum_state(state_.env_state);
@@ -101,18 +126,18 @@ TrainResult Loop::run() {
       break;
     }
     const auto update_start = Clock::now();
-    const UpdateStats stats = algorithm_->update(observations());
+    const UpdateStats stats = update();
     const auto end = Clock::now();
     ++state_.iteration;
     state_.total_steps += int64_t{config_.runner.steps_per_env} * env_->num_envs();
     const double seconds = std::chrono::duration<double>(end - start).count();
     state_.elapsed_seconds += seconds;
+    report(episodes, stats, seconds, std::chrono::duration<double>(end - update_start).count());
     save(latest);
     const bool last = state_.iteration == config_.runner.iterations;
     if (state_.iteration % config_.runner.save_interval == 0 || last) {
       save(options_.run_dir / ("checkpoint_" + std::to_string(state_.iteration) + ".pt"));
     }
-    report(episodes, stats, seconds, std::chrono::duration<double>(end - update_start).count());
     if (stopping()) {
       result.interrupted = true;
       break;
@@ -147,7 +172,13 @@ void Loop::report(const std::vector<EpisodeRecord>& episodes, const UpdateStats&
   for (size_t m = 0; m < names.size(); ++m) {
     row.add("episode/" + names[m], seen(summary.metrics[m]));
   }
-  log_.write(row);
+  log_->write(row);
+  if (tensorboard_) {
+    tensorboard_->write(state_.iteration, row.fields());
+    tensorboard_->write(static_cast<int64_t>(state_.elapsed_seconds),
+                        {{"mean_return/time", seen(summary.mean_return)},
+                         {"mean_length/time", seen(summary.mean_length)}});
+  }
   if (!options_.print_progress) return;
   const double eta = (config_.runner.iterations - state_.iteration) * iteration_seconds;
   std::printf("it %5lld/%d | %7.0f steps/s | return %8.3f | len %6.1f",

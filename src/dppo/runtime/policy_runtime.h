@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -45,6 +46,12 @@ class Policy {
   // Parses a runtime file's bytes; throws std::runtime_error saying what is wrong.
   static Policy from_bytes(const std::vector<uint8_t>& bytes) { return Policy(bytes); }
   static Policy load(const std::string& path) {
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(path, error)) {  // a FIFO would block, a directory throw
+      throw std::runtime_error(path + (std::filesystem::exists(path, error)
+                                           ? ": not a regular file"
+                                           : ": cannot open policy file (not found)"));
+    }
     std::ifstream file(path, std::ios::binary);
     if (!file) throw std::runtime_error(path + ": cannot open policy file");
     std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(file)),
@@ -131,9 +138,9 @@ class Policy {
     mean_ = r.floats(num_obs);
     scale_ = r.floats(num_obs);
     params_ = r.floats(static_cast<size_t>(parameters));
-    for (float v : params_) {
-      if (!std::isfinite(v)) throw std::runtime_error("non-finite parameter");
-    }
+    require_bounded(mean_, "normaliser mean");
+    require_bounded(scale_, "normaliser scale");
+    require_bounded(params_, "parameter");
     a_.assign(widest, 0.f);
     b_.assign(widest, 0.f);
   }
@@ -184,6 +191,17 @@ class Policy {
   std::vector<uint32_t> widths_;
   uint32_t beta_column_ = 0;
   Activation activation_ = Activation::kElu;
+  // Values a trained policy never holds (non-finite, or beyond +-1e8, which would overflow
+  // activations to inf) mean a damaged or forged file.
+  static void require_bounded(const std::vector<float>& values, const char* what) {
+    for (size_t i = 0; i < values.size(); ++i) {
+      if (!(std::abs(values[i]) <= 1e8f)) {
+        throw std::runtime_error(std::string(what) + " [" + std::to_string(i) +
+                                 "] is not finite or beyond +-1e8");
+      }
+    }
+  }
+
   std::vector<float> mean_, scale_, params_;
   std::vector<float> a_, b_;  // ping-pong activations, sized once
 };

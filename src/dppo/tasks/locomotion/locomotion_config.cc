@@ -45,7 +45,7 @@ std::vector<Field> locomotion_fields(LocomotionConfig& c) {
        100},
       {"locomotion.terrain.proportions", &t.proportions,
        "shares of smooth_slope, rough_slope, stairs_up, stairs_down, discrete, stepping_stones, "
-       "gaps, flat",
+       "gaps, pit[, flat]",
        0, 1e6},
       {"locomotion.terrain.type", &t.type,
        "one type for every column (overrides proportions); '' = proportions", -kInf, kInf,
@@ -146,10 +146,12 @@ void validate_locomotion(const LocomotionConfig& c) {
   check_range_pair(c.domain_rand.added_mass, "locomotion.domain_rand.added_mass");
   double total = 0;
   for (double p : c.terrain.proportions) total += p;
-  if (c.terrain.proportions.size() != 8 || total <= 0) {
+  const size_t shares = c.terrain.proportions.size();
+  if (shares < kNumProportionTypes - 1 || shares > kNumProportionTypes || total <= 0) {
     throw ConfigError(
-        "config: key 'locomotion.terrain.proportions': expected 8 non-negative shares with a "
-        "positive sum");
+        "config: key 'locomotion.terrain.proportions': expected 8 or 9 non-negative shares "
+        "(smooth_slope, rough_slope, stairs_up, stairs_down, discrete, stepping_stones, gaps, pit"
+        "[, flat]) with a positive sum");
   }
   if (c.control.actuator == "network" && c.control.actuator_network.empty()) {
     throw ConfigError(

@@ -22,11 +22,15 @@ struct TerrainConfig {
   double vertical_scale = 0.005;  // m, heights are rounded to this
   double platform_size = 3.0;     // m, flat square at each tile centre
   // proportions of smooth slope, rough slope, stairs up, stairs down, discrete obstacles,
-  // stepping stones, gaps, flat. The paper trains on seven types; legged_gym's default mix
-  // {0.1, 0.1, 0.35, 0.25, 0.2} has five, so stairs and obstacles give up 0.2 to stepping stones
-  // and gaps. Of 20 columns: 2 smooth slopes (one rising, one falling, as legged_gym), 2 rough
-  // slopes, 5 stairs up, 4 stairs down, 3 discrete, 2 stepping stones, 2 gaps.
-  std::vector<double> proportions = {0.1, 0.1, 0.25, 0.2, 0.15, 0.1, 0.1, 0.0};
+  // stepping stones, gaps, pit (legged_gym's eight types, in its order) and flat (optional ninth
+  // share). The paper trains on seven types; legged_gym's default mix {0.1, 0.1, 0.35, 0.25, 0.2}
+  // has five. Ours drops stepping stones and adds gaps and legged_gym's pit (climbing out of a pit
+  // 0-0.9 m deep), the one type whose walls reach the heights of the paper's step-up test (27 and
+  // 41 cm) and barrier (55 cm): legged_gym's stairs stop at 21 cm and its obstacles at 23 cm, so a
+  // critic trained only on them has never seen a fall from a tall step. Of 20 columns: 2 smooth
+  // slopes (one rising, one falling, as legged_gym), 2 rough slopes, 5 stairs up, 4 stairs down,
+  // 3 discrete, 2 gaps, 2 pits.
+  std::vector<double> proportions = {0.1, 0.1, 0.25, 0.2, 0.15, 0.0, 0.1, 0.1, 0.0};
   std::string type;           // if set, every column has this type (e.g. stairs_up, step)
   double step_height = 0.27;  // m, height of the single step of type "step"
   bool curriculum = true;     // move robots between levels by distance walked

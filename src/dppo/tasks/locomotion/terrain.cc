@@ -11,9 +11,9 @@ namespace {
 
 using Rng64 = std::mt19937_64;
 
-const char* const kTypeNames[] = {"smooth_slope", "rough_slope", "stairs_up",
-                                  "stairs_down",  "discrete",    "stepping_stones",
-                                  "gaps",         "flat",        "step"};
+const char* const kTypeNames[] = {
+    "smooth_slope",    "rough_slope", "stairs_up", "stairs_down", "discrete",
+    "stepping_stones", "gaps",        "pit",       "flat",        "step"};
 
 // One tile being drawn: heights at samples (i, j), positions relative to the tile centre.
 struct Tile {
@@ -66,7 +66,8 @@ void add_noise(Tile& t, double amplitude, double step, Rng64& rng) {
   });
 }
 
-// rings of steps toward the centre platform, each step_height higher (lower if negative)
+// rings of steps toward the centre platform, each step_height higher (lower if negative); a
+// robot leaving the centre climbs stairs with step_height < 0 (legged_gym's "stairs up")
 void stairs(Tile& t, double step_width, double step_height, double platform) {
   const int top = static_cast<int>((t.half() - 0.5 * platform) / step_width);
   t.for_each([&](int i, int j) {
@@ -108,6 +109,11 @@ void gaps(Tile& t, double gap, double depth, double platform) {
   });
 }
 
+// the centre square of side `platform` sunk by `depth`: one wall to climb whichever way it walks
+void pit(Tile& t, double depth, double platform) {
+  t.flatten_platform(platform, static_cast<float>(-depth));
+}
+
 // flat, then one step up of `height` from 1 m ahead (+x) of the centre on
 void single_step(Tile& t, double height) {
   t.for_each([&](int i, int j) {
@@ -127,15 +133,17 @@ void draw_tile(Tile& t, TerrainType type, bool inverted, double difficulty, cons
       slope(t, 0.4 * d, c.platform_size);
       return add_noise(t, 0.05, c.vertical_scale, rng);
     case TerrainType::kStairsUp:
-      return stairs(t, 0.31, step_height, c.platform_size);
-    case TerrainType::kStairsDown:
       return stairs(t, 0.31, -step_height, c.platform_size);
+    case TerrainType::kStairsDown:
+      return stairs(t, 0.31, step_height, c.platform_size);
     case TerrainType::kDiscreteObstacles:
       return discrete_obstacles(t, 0.05 + 0.2 * d, c.platform_size, rng);
     case TerrainType::kSteppingStones:
       return stepping_stones(t, 1.5 * (1.05 - d), d == 0 ? 0.05 : 0.1, -1.0, c.platform_size + 1);
     case TerrainType::kGaps:
       return gaps(t, 1.0 * d, -1.0, c.platform_size);
+    case TerrainType::kPit:
+      return pit(t, 1.0 * d, c.platform_size + 1);
     case TerrainType::kFlat:
       return;
     case TerrainType::kStep:

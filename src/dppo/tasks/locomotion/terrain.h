@@ -21,10 +21,11 @@ enum class TerrainType {
   kDiscreteObstacles,
   kSteppingStones,
   kGaps,
+  kPit,  // legged_gym's pit: the centre platform sunk by 1.0 x difficulty, climbed out of
   kFlat,
   kStep,  // a single step of TerrainConfig::step_height (the step-up experiment)
 };
-constexpr int kNumProportionTypes = 8;  // every type but kStep is chosen by proportion
+constexpr int kNumProportionTypes = 9;  // every type but kStep is chosen by proportion
 std::string terrain_type_name(TerrainType type);
 TerrainType parse_terrain_type(const std::string& name);  // throws std::invalid_argument
 

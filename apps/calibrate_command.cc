@@ -1,0 +1,56 @@
+// `dppo calibrate`: how well the critic's value distribution matches the realised returns.
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "dppo/eval/calibration.h"
+#include "dppo/util/files.h"
+
+namespace dppo::cli {
+
+namespace {
+
+struct CalibrateArgs {
+  CheckpointOptions source;
+  CalibrationOptions options;
+  std::string out;
+  int threads = 0;
+  std::vector<std::string> overrides;
+};
+
+int run_calibrate(const CalibrateArgs& args) {
+  auto loaded = load_for_evaluation(args.source.path(), args.overrides, args.threads);
+  const auto results = calibrate(loaded, args.options);
+  std::cout << format_calibration(results);
+  if (!args.out.empty()) write_file_atomically(args.out, calibration_json(loaded, results));
+  return 0;
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "calibrate",
+      "Calibration of the critic: from the states the deterministic policy visits at each beta, "
+      "the share of realised discounted returns below each predicted quantile (tau for a "
+      "calibrated critic), one calibration error per beta, and the critic's distribution at a "
+      "few states of the first episode.");
+  auto args = std::make_shared<CalibrateArgs>();
+  args->source.add_to(*command);
+  command->add_option("--betas", args->options.betas, "comma-separated betas (default: sweep)")
+      ->delimiter(',');
+  command->add_option("--episodes", args->options.episodes, "episodes per beta")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->add_option("--seed", args->options.seed, "seed of the episodes");
+  command
+      ->add_option("--snapshot-steps", args->options.snapshot_steps,
+                   "steps of the first episode at which to keep the critic's distribution")
+      ->delimiter(',');
+  command->add_option("--out", args->out, "write rows and distributions as JSON to this file");
+  command->add_option("--threads", args->threads, "threads for env stepping and LibTorch");
+  command->add_option("--set", args->overrides, "override a key of the run's config")->take_all();
+  command->callback([args] { run_command([&] { return run_calibrate(*args); }); });
+}
+
+}  // namespace dppo::cli

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Nothing lost after kill -9: N tiny risky_bridge trainings are killed at a random moment
+# (0.2-2.0 s in), resumed to a fixed length, and checked: the resume succeeds, metrics.jsonl
+# holds iterations 1..ITERATIONS in order exactly once, no temporary file is left, and
+# latest.pt loads (sealed and intact).
+#   bench/kill_campaign.sh [N=100] [WORK_DIR=/tmp/dppo_kill_campaign]   (DPPO=binary to override)
+set -uo pipefail
+cd "$(dirname "$0")/.."
+runs="${1:-100}"
+work="${2:-/tmp/dppo_kill_campaign}"
+dppo="${DPPO:-build/dppo}"
+iterations=40
+tiny=(--task risky_bridge --threads 1 --set env.num_envs=16 --set runner.steps_per_env=8
+      --set critic.num_quantiles=8 --set policy.actor_hidden=[16] --set policy.critic_hidden=[16])
+rm -rf "$work"
+mkdir -p "$work"
+bad=0
+for ((k = 1; k <= runs; ++k)); do
+  dir="$work/run$k"
+  "$dppo" train "${tiny[@]}" --set runner.iterations=$iterations --out "$dir" > /dev/null 2>&1 &
+  pid=$!
+  sleep "$(awk -v s="$k" 'BEGIN { srand(s); printf "%.2f", 0.2 + 1.8 * rand() }')"
+  kill -9 "$pid" 2> /dev/null
+  wait "$pid" 2> /dev/null
+  if [ -f "$dir/latest.pt" ]; then
+    "$dppo" train --resume --out "$dir" > "$dir.log" 2>&1 || { echo "run $k: resume failed"; bad=$((bad + 1)); continue; }
+  else  # killed before the first checkpoint: start again
+    rm -rf "$dir"
+    "$dppo" train "${tiny[@]}" --set runner.iterations=$iterations --out "$dir" > "$dir.log" 2>&1
+  fi
+  got=$(python3 -c "import json,sys; print(' '.join(str(json.loads(l)['iteration']) for l in open(sys.argv[1])))" "$dir/metrics.jsonl")
+  want=$(seq -s ' ' 1 $iterations)
+  leftovers=$(find "$dir" -name '*.tmp*' | wc -l)
+  if [ "$got" != "$want" ] || [ "$leftovers" -ne 0 ]; then
+    echo "run $k: inconsistent (iterations: $got; temporary files: $leftovers)"
+    bad=$((bad + 1))
+  elif ! "$dppo" eval --checkpoint "$dir/latest.pt" --episodes 4 --threads 1 > /dev/null 2>&1; then
+    echo "run $k: latest.pt does not load"
+    bad=$((bad + 1))
+  fi
+done
+echo "kill -9 campaign: $runs runs, $((runs - bad)) consistent and resumed, $bad inconsistent"
+[ "$bad" -eq 0 ]

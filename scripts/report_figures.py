@@ -1,0 +1,233 @@
+"""The figures of `scripts/report.py`, drawn with matplotlib: training curves (seeds of a group as
+mean and 95% band), the risk sweep against beta (the paper's Figure 5), step-up heights and the
+calibration reliability diagram. Each function saves one PNG and returns its caption, or None
+when its inputs hold nothing to draw."""
+import math
+
+import matplotlib
+import numpy
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from report_inputs import by_group, mean_and_band  # noqa: E402
+
+TRAINING_PANELS = [
+    ("mean_return", "episode return"), ("mean_length", "episode length (steps)"),
+    ("termination_rate", "early terminations"), ("episode/terrain_level", "terrain level"),
+    ("value_loss", "value loss"), ("kl", "KL"), ("learning_rate", "learning rate"),
+    ("steps_per_s", "samples / s"), ("action_std", "action noise std"),
+]
+RISK_PANELS = [
+    ("mean_return", "return (original reward)"), ("fall_rate", "early terminations / falls"),
+    ("lin_vel_error", "linear velocity error (m/s)"), ("bridge_rate", "bridge taken"),
+]
+
+
+def finite(v):
+    return v is not None and isinstance(v, (int, float)) and math.isfinite(v)
+
+
+def grid(count, width=4.2, height=3.0):
+    cols = min(3, count)
+    rows = (count + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows), squeeze=False)
+    flat = [a for row in axes for a in row]
+    for a in flat[count:]:
+        a.set_visible(False)
+    return fig, flat[:count]
+
+
+def save(fig, axes, path, legend_size, dpi):
+    if axes and legend_size:
+        axes[0].legend(fontsize=legend_size)
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+
+
+def band_plot(ax, xs, means, bands, label):
+    line, = ax.plot(xs, means, label=label)
+    if any(b for b in bands):
+        ax.fill_between(xs, [m - b for m, b in zip(means, bands)],
+                        [m + b for m, b in zip(means, bands)], color=line.get_color(), alpha=0.2)
+
+
+def group_curve(runs, key, x_key):
+    """x values and the mean / band across the group's runs: at each iteration they share, or,
+    over training time (minutes), on a common grid each run is interpolated to."""
+    series = []
+    for run in runs:
+        pts = [(row[x_key], row[key]) for row in run.rows
+               if finite(row.get(key)) and finite(row.get(x_key))]
+        if pts:
+            series.append(pts)
+    if not series:
+        return [], [], []
+    if x_key == "iteration":
+        by_x = {}
+        for pts in series:
+            for x, v in pts:
+                by_x.setdefault(x, []).append(v)
+        xs = sorted(by_x)
+        stats = [mean_and_band(by_x[x]) for x in xs]
+    else:
+        end = min(pts[-1][0] for pts in series)
+        start = max(pts[0][0] for pts in series)
+        xs = list(numpy.linspace(start, end, 60)) if end > start else [start]
+        values = [numpy.interp(xs, [p[0] for p in pts], [p[1] for p in pts]) for pts in series]
+        stats = [mean_and_band([float(v[i]) for v in values]) for i in range(len(xs))]
+        xs = [x / 60.0 for x in xs]
+    return xs, [s[0] for s in stats], [s[1] for s in stats]
+
+
+def training(runs, path, x_key="iteration"):
+    groups = by_group(runs)
+    keys = [(k, t) for k, t in TRAINING_PANELS
+            if any(finite(r.get(k)) for run in runs for r in run.rows)]
+    if x_key != "iteration":
+        keys = [(k, t) for k, t in keys if k in ("mean_return", "episode/terrain_level",
+                                               "termination_rate")]
+    if not keys:
+        return None
+    fig, axes = grid(len(keys))
+    for ax, (key, title) in zip(axes, keys):
+        for name, members in sorted(groups.items()):
+            xs, means, bands = group_curve(members, key, x_key)
+            if xs:
+                band_plot(ax, xs, means, bands, "%s (%d)" % (name, len(members)))
+        ax.set_title(title)
+        ax.set_xlabel("iteration" if x_key == "iteration" else "training time (min)")
+        ax.grid(alpha=0.3)
+    save(fig, axes, path, 7, 90)
+    seeds = ", ".join("%s: %d" % (g, len(m)) for g, m in sorted(groups.items()))
+    return ("Training curves over %s; runs per group (%s); the band is the 95%% confidence "
+            "interval of the mean across a group's runs." %
+            ("iterations" if x_key == "iteration" else "wall-clock training time", seeds))
+
+
+def reward_terms(runs, path):
+    keys = sorted({k for run in runs for r in run.rows for k in r
+                   if k.startswith("episode/reward/") and finite(r.get(k))})
+    if not keys:
+        return None
+    fig, axes = grid(len(keys), 3.4, 2.5)
+    for ax, key in zip(axes, keys):
+        for name, members in sorted(by_group(runs).items()):
+            xs, means, bands = group_curve(members, key, "iteration")
+            if xs:
+                band_plot(ax, xs, means, bands, name)
+        ax.set_title(key[len("episode/reward/"):], fontsize=9)
+        ax.grid(alpha=0.3)
+    save(fig, axes, path, 6, 80)
+    return "Per-term episode rewards over iterations (mean per episode)."
+
+
+def row_band(row, key):
+    """A table row's own 95% band for `key` (its standard error over evaluation episodes)."""
+    se = row.get(key + "_se")
+    return 1.96 * se if finite(se) else 0.0
+
+
+def risk_sweep(tables, path):
+    tables = [t for t in tables if t.kind == "risk"]
+    keys = [(k, t) for k, t in RISK_PANELS
+            if any(finite(r.get(k)) for tab in tables for r in tab.rows)]
+    if not tables or not keys:
+        return None
+    fig, axes = grid(len(keys))
+    for ax, (key, title) in zip(axes, keys):
+        for name, members in sorted(by_group(tables).items()):
+            betas = sorted({r["beta"] for t in members for r in t.rows})
+            means, bands = [], []
+            for b in betas:
+                rows = [r for t in members for r in t.rows if r["beta"] == b and finite(r.get(key))]
+                if len(members) > 1:  # seeds: the band across them
+                    m, h = mean_and_band([r[key] for r in rows])
+                else:
+                    m, h = (rows[0][key], row_band(rows[0], key)) if rows else (None, None)
+                means.append(m)
+                bands.append(h)
+            keep = [i for i, m in enumerate(means) if m is not None]
+            if keep:
+                band_plot(ax, [betas[i] for i in keep], [means[i] for i in keep],
+                          [bands[i] for i in keep], "%s (%d)" % (name, len(members)))
+        ax.set_title(title)
+        ax.set_xlabel("beta (Wang: > 0 risk-averse)")
+        ax.grid(alpha=0.3)
+    save(fig, axes, path, 7, 90)
+    return ("Risk sweep: the deterministic policy at fixed beta, one line per method; the band is "
+            "the 95% confidence interval across seeds (several tables of a method) or across "
+            "evaluation episodes (one table).")
+
+
+def step_up(tables, path):
+    rows = [(t.group, r) for t in tables if t.kind == "stepup" for r in t.rows]
+    heights = sorted({r["step_height"] for _, r in rows})
+    if len(heights) < 2:
+        return None
+    fig, axes = grid(3)
+    for ax, outcome in zip(axes, ("refusal", "failure", "success")):
+        for beta in sorted({r["beta"] for _, r in rows}):
+            pts = sorted((r["step_height"], r[outcome], r["trials"]) for _, r in rows
+                         if r["beta"] == beta)
+            xs = [100 * h for h, _, _ in pts]
+            ps = [p for _, p, _ in pts]
+            bands = [1.96 * math.sqrt(max(p * (1 - p), 0) / n) for _, p, n in pts]
+            band_plot(ax, xs, ps, bands, "beta %+g" % beta)
+        ax.set_title(outcome)
+        ax.set_xlabel("step height (cm)")
+        ax.set_ylim(-0.05, 1.05)
+        ax.grid(alpha=0.3)
+    save(fig, axes, path, 7, 90)
+    return ("Step-up height sweep: share of trials refused, failed and succeeded per step height "
+            "and beta; the band is the binomial 95% interval.")
+
+
+def calibration(tables, path):
+    tables = [t for t in tables if t.kind == "calibration"]
+    if not tables:
+        return None
+    fig, axes = grid(len(tables))
+    for ax, table in zip(axes, tables):
+        for beta in sorted({r["beta"] for r in table.rows}):
+            pts = sorted((r["tau"], r["observed"]) for r in table.rows if r["beta"] == beta)
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], marker=".", label="beta %+g" % beta)
+        ax.plot([0, 1], [0, 1], color="grey", linestyle="--", linewidth=1)
+        ax.set_title(table.name)
+        ax.set_xlabel("quantile level tau")
+        ax.set_ylabel("share of returns below the quantile")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    save(fig, None, path, 0, 90)
+    return ("Calibration: the share of realised discounted returns below each predicted quantile "
+            "against its level; a calibrated critic lies on the diagonal. Calibration error "
+            "(mean |share - tau|): " + "; ".join(
+                "%s beta %+g: %.3f" % (t.name, r["beta"], r["calibration_error"])
+                for t in tables for r in t.rows if r["tau"] == t.rows[0]["tau"]) + ".")
+
+
+def value_distributions(tables, path):
+    """The critic's quantiles at a state as a CDF, its mean and the risk value at each beta."""
+    shots = [(t.name, d) for t in tables if t.kind == "calibration" for d in t.distributions]
+    states = sorted({(name, d["step"]) for name, d in shots})
+    if not states:
+        return None
+    fig, axes = grid(len(states))
+    for ax, (name, step) in zip(axes, states):
+        here = [d for n, d in shots if n == name and d["step"] == step]
+        q = here[0]["quantiles"]
+        tau = [(i + 0.5) / len(q) for i in range(len(q))]
+        ax.step(q, tau, where="post", color="black", linewidth=1.2, label="critic CDF")
+        ax.axvline(here[0]["mean"], color="grey", linestyle="--", label="mean")
+        for d in sorted(here, key=lambda d: d["beta"]):
+            ax.axvline(d["distorted"], color=plt.cm.coolwarm(0.5 + d["beta"] / 3.0),
+                       label="beta %+g" % d["beta"])
+        ax.set_title("%s, step %d" % (name, step), fontsize=9)
+        ax.set_xlabel("return")
+        ax.set_ylabel("tau")
+        ax.grid(alpha=0.3)
+    save(fig, axes, path, 6, 90)
+    return ("The critic's value distribution at states of the first evaluation episode (its "
+            "quantiles as a CDF), with the neutral mean and the risk-distorted value of each beta "
+            "(the paper's Figure 1, bottom; red: risk-averse, blue: risk-seeking).")

@@ -1,0 +1,70 @@
+#!/usr/bin/python3
+"""The report in a real browser: scripts/report.py draws the committed risky_bridge results (ten
+seeds: training curves and risk tables) and a step-up table; headless Chromium opens the page,
+every figure must load (the page counts images whose naturalWidth > 0 after the load event) and a
+screenshot must not be blank. Exits non-zero with the reason on failure.
+    report_test.py SOURCE_DIR WORK_DIR"""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+from PIL import Image
+
+
+def fail(message):
+    print("FAIL:", message)
+    sys.exit(1)
+
+
+def chromium(*args):
+    binary = shutil.which("chromium") or fail("chromium not found (scripts/install-deps.sh)")
+    command = [binary, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+               "--virtual-time-budget=5000"] + list(args)
+    return subprocess.run(command, capture_output=True, text=True, timeout=120)
+
+
+def main(source, work):
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    step_up = os.path.join(work, "step_up.json")
+    json.dump([{"step_height": h, "beta": b, "trials": 40, "refusal": r, "failure": 0.5 - r / 2,
+                "success": 0.5 - r / 2, "fell": 0.1}
+               for h in (0.27, 0.41) for b, r in ((-1.5, 0.0), (1.5, 0.6))], open(step_up, "w"))
+    out = os.path.join(work, "report")
+    subprocess.run(["/usr/bin/python3", os.path.join(source, "scripts", "report.py"),
+                    os.path.join(source, "results", "risky_bridge_seeds"), step_up,
+                    "--out", out], check=True)
+    page = "file://" + os.path.join(out, "index.html")
+    for figure in ("training.png", "training_time.png", "risk_sweep.png", "step_up.png"):
+        if not os.path.exists(os.path.join(out, figure)):
+            fail("the report did not draw " + figure)
+
+    dom = chromium("--dump-dom", page)
+    if dom.returncode != 0:
+        fail("chromium --dump-dom: " + dom.stderr[-2000:])
+    total = re.search(r'data-images="(\d+)"', dom.stdout)
+    loaded = re.search(r'data-images-loaded="(\d+)"', dom.stdout)
+    if not total or not loaded:
+        fail("the page's load script did not run: " + dom.stdout[:500])
+    if int(total.group(1)) < 4 or loaded.group(1) != total.group(1):
+        fail("%s of %s images loaded" % (loaded.group(1), total.group(1)))
+    if "Step-up" not in dom.stdout or "Risk sweep table" not in dom.stdout:
+        fail("the page lacks its tables")
+
+    shot = os.path.join(work, "screenshot.png")
+    result = chromium("--screenshot=" + shot, "--window-size=1300,1800", page)
+    if result.returncode != 0 or not os.path.exists(shot):
+        fail("chromium --screenshot: " + result.stderr[-2000:])
+    image = Image.open(shot).convert("RGB")
+    colours = image.getcolors(maxcolors=1 << 20) or []
+    if len(colours) < 50:
+        fail("the screenshot is blank (%d colours)" % len(colours))
+    print("ok: %s images loaded, screenshot %dx%d with %d colours" % (
+        total.group(1), image.width, image.height, len(colours)))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])

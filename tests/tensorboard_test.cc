@@ -1,0 +1,102 @@
+// TensorBoard event files: the checksum against CRC-32C's published check value, rsl_rl's tags,
+// and a real training run read back by an independent reader (tests/read_tfevents.py: protoc's
+// Python classes, its own framing and CRC-32C checks).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "cli_run.h"
+#include "dppo/runner/tensorboard_writer.h"
+#include "dppo/util/json.h"
+
+namespace dppo {
+namespace {
+
+namespace fs = std::filesystem;
+
+uint32_t mask(uint32_t crc) { return ((crc >> 15) | (crc << 17)) + 0xa282ead8u; }
+
+TEST(TensorBoard, MaskedCrcIsTfRecordsOverCrc32c) {
+  EXPECT_EQ(masked_crc32c("123456789"), mask(0xE3069283u));  // CRC-32C's check value
+  EXPECT_EQ(masked_crc32c(""), mask(0u));
+  EXPECT_EQ(masked_crc32c(std::string(32, '\0')), mask(0x8A9136AAu));  // RFC 3720 B.4
+}
+
+TEST(TensorBoard, TagsFollowRslRl) {
+  EXPECT_EQ(tensorboard_tag("mean_return"), "Train/mean_reward");
+  EXPECT_EQ(tensorboard_tag("value_loss"), "Loss/value_function");
+  EXPECT_EQ(tensorboard_tag("action_std"), "Policy/mean_noise_std");
+  EXPECT_EQ(tensorboard_tag("steps_per_s"), "Perf/total_fps");
+  EXPECT_EQ(tensorboard_tag("episode/rew_tracking_lin_vel"), "Episode/rew_tracking_lin_vel");
+  EXPECT_EQ(tensorboard_tag("clip_fraction"), "Loss/clip_fraction");
+  EXPECT_EQ(tensorboard_tag("something_new"), "Train/something_new");
+}
+
+// (tag, step) -> value of every scalar the reader found; fails the test if it cannot read them
+std::map<std::pair<std::string, int64_t>, double> read_events(const fs::path& dir, int* files) {
+  const auto r = testing::run_shell("/usr/bin/python3 " DPPO_SOURCE_DIR "/tests/read_tfevents.py " +
+                                    dir.string() + " 2>/dev/null");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  std::map<std::pair<std::string, int64_t>, double> values;
+  std::set<std::string> names;
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);) {
+    const Json e = Json::parse(line);
+    values[{e["tag"], e["step"]}] = e["value"];
+    names.insert(e["file"].get<std::string>());
+  }
+  *files = static_cast<int>(names.size());
+  return values;
+}
+
+TEST(TensorBoard, AnIndependentReaderReadsBackEveryScalarOfATrainingRun) {
+  const fs::path dir = fs::temp_directory_path() / "dppo_tensorboard_run";
+  fs::remove_all(dir);
+  const std::string tiny =
+      "--task risky_bridge --threads 1 --set env.num_envs=16 --set runner.steps_per_env=8 "
+      "--set critic.num_quantiles=8 --set policy.actor_hidden=[16] "
+      "--set policy.critic_hidden=[16] ";
+  auto r = testing::run_cli("train " + tiny + "--set runner.iterations=3 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = testing::run_cli("train --resume --set runner.iterations=5 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+
+  int files = 0;
+  const auto events = read_events(dir, &files);
+  EXPECT_EQ(files, 2) << "a resumed run adds an event file";
+  std::ifstream metrics(dir / "metrics.jsonl");
+  int rows = 0, checked = 0;
+  for (std::string line; std::getline(metrics, line); ++rows) {
+    const Json row = Json::parse(line);
+    const int64_t step = row["iteration"];
+    for (const auto& [key, value] : row.items()) {
+      if (value.is_null()) continue;  // no finished episode: not written
+      const auto it = events.find({tensorboard_tag(key), step});
+      ASSERT_NE(it, events.end()) << key << " at iteration " << step;
+      EXPECT_EQ(it->second, static_cast<float>(value.get<double>())) << key;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(rows, 5);
+  EXPECT_GT(checked, 5 * 10);
+
+  // the reader's checks are real: one flipped byte in an event file is found
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().filename().string().rfind("events.out.tfevents.", 0) != 0) continue;
+    std::fstream f(entry.path(), std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(40);
+    f.put('\x7f');
+  }
+  const auto damaged = testing::run_shell(
+      "/usr/bin/python3 " DPPO_SOURCE_DIR "/tests/read_tfevents.py " + dir.string());
+  EXPECT_NE(damaged.exit_code, 0);
+  EXPECT_NE(damaged.output.find("checksum mismatch"), std::string::npos) << damaged.output;
+}
+
+}  // namespace
+}  // namespace dppo
