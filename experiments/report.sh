@@ -1,11 +1,20 @@
 #!/usr/bin/env bash
-# The figures of README and results/: scripts/report.py over everything kept in results/
-# (risky_bridge seeds, the rough quadruped run, calibration tables), into results/report/.
+# The figures of README: scripts/report.py over what results/ keeps, one report per experiment:
+#   results/report/risky_bridge/  the ten risky_bridge seeds and the critic's calibration
+#   results/report/rough/         the rough-terrain quadruped run (and its tables once evaluated)
 #   experiments/report.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-inputs=()
-for path in results/risky_bridge_seeds results/locomotion_rough results/calibration; do
-  [ -e "$path" ] && inputs+=("$path")
-done
-/usr/bin/python3 scripts/report.py "${inputs[@]}" --out results/report --title "dppo results"
+report() {
+  local out=$1 title=$2
+  shift 2
+  local inputs=()
+  for path in "$@"; do [ -e "$path" ] && inputs+=("$path"); done
+  [ ${#inputs[@]} -gt 0 ] && /usr/bin/python3 scripts/report.py "${inputs[@]}" --out "$out" \
+    --title "$title"
+  return 0
+}
+rm -rf results/report
+report results/report/risky_bridge "dppo: risky_bridge (DPPO-Wang, 10 seeds)" \
+  results/risky_bridge_seeds results/calibration/risky_bridge_wang.json
+report results/report/rough "dppo: DPPO-Wang on rough terrain" results/locomotion_rough

@@ -11,6 +11,7 @@ packages=(
   protobuf-compiler libboost-dev      # TensorBoard event messages (protoc), CRC-32C (Boost.CRC)
   python3-protobuf python3-crc32c     # the tests read event files back independently
   chromium                            # the report page is checked in a headless browser
+  clang-14 libclang-rt-14-dev         # libFuzzer with ASan / UBSan for the loaders (fuzz/)
   python3-torch                       # the export tests load TorchScript in Python too
   python3-matplotlib                  # dppo report and experiments/ draw figures
   libgtest-dev libbenchmark-dev       # tests and benchmarks

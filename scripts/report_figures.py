@@ -215,19 +215,21 @@ def value_distributions(tables, path):
         return None
     fig, axes = grid(len(states))
     for ax, (name, step) in zip(axes, states):
-        here = [d for n, d in shots if n == name and d["step"] == step]
-        q = here[0]["quantiles"]
-        tau = [(i + 0.5) / len(q) for i in range(len(q))]
-        ax.step(q, tau, where="post", color="black", linewidth=1.2, label="critic CDF")
-        ax.axvline(here[0]["mean"], color="grey", linestyle="--", label="mean")
-        for d in sorted(here, key=lambda d: d["beta"]):
-            ax.axvline(d["distorted"], color=plt.cm.coolwarm(0.5 + d["beta"] / 3.0),
-                       label="beta %+g" % d["beta"])
+        # each beta's own state (trajectories part after step 0) and its risk value
+        for d in sorted((d for n, d in shots if n == name and d["step"] == step),
+                        key=lambda d: d["beta"]):
+            colour = plt.cm.coolwarm(0.5 + d["beta"] / 3.0)
+            q = d["quantiles"]
+            ax.step(q, [(i + 0.5) / len(q) for i in range(len(q))], where="post", color=colour,
+                    linewidth=1.0, alpha=0.8)
+            ax.axvline(d["distorted"], color=colour, linewidth=1.5, label="beta %+g" % d["beta"])
+            ax.axvline(d["mean"], color=colour, linestyle=":", linewidth=1.0)
         ax.set_title("%s, step %d" % (name, step), fontsize=9)
         ax.set_xlabel("return")
         ax.set_ylabel("tau")
         ax.grid(alpha=0.3)
     save(fig, axes, path, 6, 90)
-    return ("The critic's value distribution at states of the first evaluation episode (its "
-            "quantiles as a CDF), with the neutral mean and the risk-distorted value of each beta "
-            "(the paper's Figure 1, bottom; red: risk-averse, blue: risk-seeking).")
+    return ("The critic's value distribution (its quantiles as a CDF) at a step of the first "
+            "evaluation episode, for each beta at the state that beta's policy reached (all "
+            "start alike), with its risk-distorted value (solid line) and neutral mean (dotted): "
+            "the paper's Figure 1, bottom. Red: risk-averse, blue: risk-seeking.")

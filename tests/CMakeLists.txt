@@ -36,3 +36,10 @@ add_test(NAME Report.PageLoadsInHeadlessChromium
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/report_test)
 set_tests_properties(Report.PageLoadsInHeadlessChromium PROPERTIES TIMEOUT 300)
+
+# the loaders under libFuzzer with AddressSanitizer and UndefinedBehaviorSanitizer (a short run;
+# fuzz/run.sh with its default runs a million inputs per loader)
+add_test(NAME Fuzz.LoadersUnderAsanAndUbsan
+         COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run.sh $<TARGET_FILE:dppo_cli>
+                 ${CMAKE_CURRENT_BINARY_DIR}/fuzz 20000)
+set_tests_properties(Fuzz.LoadersUnderAsanAndUbsan PROPERTIES TIMEOUT 600)
