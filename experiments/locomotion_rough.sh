@@ -1,27 +1,47 @@
 #!/usr/bin/env bash
-# Rough-terrain DPPO-Wang (configs/locomotion_rough.toml), trained across sessions and machines:
-#   experiments/locomotion_rough.sh train [RUN_DIR]   train (or continue) until interrupted or done
-#   experiments/locomotion_rough.sh save  [RUN_DIR]   keep the run in results/ (latest checkpoint,
-#                                                     config, every 10th metrics row)
-#   experiments/locomotion_rough.sh eval  [RUN_DIR]   risk sweep (one robot per tile, 200), the
-#                                                     step-up height sweep (10-50 cm, 40 trials)
-#                                                     and the critic's calibration, into results/
-# A run directory that is gone (a new machine) is restored from results/ before training, so
-# `train` always continues the latest saved state. RUN_DIR defaults to runs/experiments/rough.
+# Rough-terrain runs of the paper's methods (configs/locomotion_rough.toml plus one method's keys),
+# trained across sessions and machines:
+#   experiments/locomotion_rough.sh train [METHOD] [RUN_DIR]  train (or continue) until done or
+#                                                             interrupted
+#   experiments/locomotion_rough.sh save  [METHOD] [RUN_DIR]  keep the run in results/ (latest
+#                                                             checkpoint, config, every 10th
+#                                                             metrics row)
+#   experiments/locomotion_rough.sh eval  [METHOD] [RUN_DIR]  risk sweep (one robot per tile, 200),
+#                                                             step-up height sweep (10-50 cm, 40
+#                                                             trials, 1.2 m/s) and calibration
+# METHOD: wang (default) | wang_qh | wang_srl | wang_1step | cvar | ppo | ppo1 | ppo2 (the table
+# "The variants of the paper" in README). Results go to results/locomotion_rough/METHOD/; a run
+# directory that is gone (a new machine) is restored from there first, so `train` always
+# continues the latest saved state. RUN_DIR defaults to runs/experiments/rough_METHOD.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 action="${1:-train}"
-run="${2:-runs/experiments/rough}"
-kept=results/locomotion_rough
+method="${2:-wang}"
+run="${3:-runs/experiments/rough_$method}"
+kept="results/locomotion_rough/$method"
 dppo="${DPPO:-build/dppo}"
+
+case "$method" in
+  wang) keys=() ;;
+  wang_qh) keys=(--set critic.loss=quantile_huber) ;;
+  wang_srl) keys=(--set critic.sr_lambda=0.95) ;;
+  wang_1step) keys=(--set critic.sr_lambda=0) ;;
+  cvar) keys=(--set risk.metric=cvar) ;;
+  ppo) keys=(--set critic.kind=expected) ;;
+  ppo1 | ppo2)
+    range="[0, 2]"
+    [ "$method" = ppo2 ] && range="[-0.25, 0.25]"
+    keys=(--set critic.kind=expected --set risk.metric=neutral --set "risk.beta_range=$range"
+          --set policy.critic_sees_beta=true --set locomotion.rewards.shaping=$method) ;;
+  *) echo "unknown method '$method' (wang wang_qh wang_srl wang_1step cvar ppo ppo1 ppo2)" >&2
+     exit 2 ;;
+esac
 
 restore() {
   [ -f "$run/latest.pt" ] && return 0
   [ -f "$kept/latest.pt" ] || return 0
   mkdir -p "$run"
-  cp "$kept/latest.pt" "$kept/config.toml" "$run/"
-  # the metrics rows up to the checkpoint (every 10th was kept)
-  cp "$kept/metrics.jsonl" "$run/metrics.jsonl"
+  cp "$kept/latest.pt" "$kept/config.toml" "$kept/metrics.jsonl" "$run/"
   echo "restored $run from $kept"
 }
 
@@ -31,7 +51,7 @@ case "$action" in
     if [ -f "$run/latest.pt" ]; then
       $dppo train --resume --out "$run"
     else
-      $dppo train --config configs/locomotion_rough.toml --out "$run"
+      $dppo train --config configs/locomotion_rough.toml "${keys[@]}" --out "$run"
     fi
     ;;
   save)
@@ -45,13 +65,15 @@ case "$action" in
     restore
     $dppo eval --checkpoint "$run/latest.pt" --episodes 200 \
       --set locomotion.eval_robots_per_tile=1 --out "$kept/risk_table.json"
-    $dppo stepup --checkpoint "$run/latest.pt" --betas=-1.5,0,1.5 --trials 40 --speed 1.2 \
+    $dppo stepup --checkpoint "$run/latest.pt" --trials 40 --speed 1.2 \
       --heights 0.10,0.15,0.20,0.25,0.27,0.30,0.35,0.40,0.41,0.45,0.50 --out "$kept/step_up.json"
-    $dppo calibrate --checkpoint "$run/latest.pt" --betas=-1.5,0,1.5 --episodes 100 \
-      --snapshot-steps 0,100,300 --out "$kept/calibration.json"
+    if [ "${method#ppo}" = "$method" ]; then  # the PPO variants have no value distribution
+      $dppo calibrate --checkpoint "$run/latest.pt" --episodes 100 --snapshot-steps 0,100,300 \
+        --out "$kept/calibration.json"
+    fi
     ;;
   *)
-    echo "usage: experiments/locomotion_rough.sh train|save|eval [RUN_DIR]" >&2
+    echo "usage: experiments/locomotion_rough.sh train|save|eval [METHOD] [RUN_DIR]" >&2
     exit 2
     ;;
 esac

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The figures of README: scripts/report.py over what results/ keeps, one report per experiment:
 #   results/report/risky_bridge/  the ten risky_bridge seeds and the critic's calibration
-#   results/report/rough/         the rough-terrain quadruped run (and its tables once evaluated)
+#   results/report/rough/         the rough-terrain quadruped runs, one group per method, and their
+#                                 tables once evaluated
 #   experiments/report.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,4 +18,4 @@ report() {
 rm -rf results/report
 report results/report/risky_bridge "dppo: risky_bridge (DPPO-Wang, 10 seeds)" \
   results/risky_bridge_seeds results/calibration/risky_bridge_wang.json
-report results/report/rough "dppo: DPPO-Wang on rough terrain" results/locomotion_rough
+report results/report/rough "dppo: the quadruped on rough terrain" results/locomotion_rough

@@ -7,6 +7,7 @@ import math
 import os
 import re
 
+GENERIC_TABLE_NAMES = {"risk_table", "step_up", "calibration"}
 SEED_SUFFIX = re.compile(r"[_-]?(seed|s)\d+$")
 
 # two-sided 95% Student-t quantiles by degrees of freedom (1.96 beyond the table)
@@ -90,6 +91,8 @@ def discover(paths):
             except (OSError, ValueError):
                 return
             name = os.path.basename(path)[:-len(".json")]
+            if name in GENERIC_TABLE_NAMES:  # results/locomotion_rough/wang/risk_table.json: wang
+                name = os.path.basename(os.path.dirname(os.path.abspath(path)))
             if isinstance(rows, dict) and "rows" in rows and "distributions" in rows:
                 tables.append(Table(name, path, "calibration", rows["rows"],
                                     rows["distributions"]))
