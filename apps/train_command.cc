@@ -1,7 +1,4 @@
-#include <fcntl.h>
-#include <sys/file.h>
 #include <torch/torch.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <csignal>
@@ -29,37 +26,6 @@ void on_signal(int) {
   std::signal(SIGTERM, SIG_DFL);
 }
 
-// An exclusive lock on DIR/.lock for as long as this trainer runs: a second trainer on the same
-// directory is refused. The kernel drops the lock when the process ends, however it ends, so a
-// killed trainer never leaves a stale lock behind.
-class RunDirLock {
- public:
-  explicit RunDirLock(const std::filesystem::path& dir) {
-    std::filesystem::create_directories(dir);
-    const auto path = dir / ".lock";
-    fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error(path.string() + ": cannot open the run lock");
-    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      char holder[32] = {};
-      const ssize_t n = pread(fd_, holder, sizeof holder - 1, 0);
-      close(fd_);
-      throw std::runtime_error(dir.string() + ": another dppo train (pid " +
-                               std::string(holder, n > 0 ? n : 0) +
-                               ") is writing into this run directory");
-    }
-    const std::string pid = std::to_string(getpid());
-    if (ftruncate(fd_, 0) != 0 || pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
-      // the pid only makes the message above friendlier; the lock holds without it
-    }
-  }
-  ~RunDirLock() { close(fd_); }
-  RunDirLock(const RunDirLock&) = delete;
-  RunDirLock& operator=(const RunDirLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
-
 struct TrainArgs {
   ConfigOptions config;
   std::string out;
@@ -69,7 +35,6 @@ struct TrainArgs {
 
 int run_train(const TrainArgs& args) {
   const std::filesystem::path dir(args.out);
-  const RunDirLock lock(dir);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const bool has_run = std::filesystem::exists(dir / "latest.pt");

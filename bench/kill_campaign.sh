@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Nothing lost after kill -9: N tiny risky_bridge trainings are killed at a random moment
-# (0.2-2.0 s in), resumed to a fixed length, and checked: the resume succeeds, metrics.jsonl
+# (KILL_MIN..KILL_MAX s in, default 1.5-6: mostly mid-training), resumed to a fixed length (or
+# started again if killed before the first checkpoint), and checked: the resume succeeds, metrics.jsonl
 # holds iterations 1..ITERATIONS in order exactly once, no temporary file is left, and
 # latest.pt loads (sealed and intact).
 #   bench/kill_campaign.sh [N=100] [WORK_DIR=/tmp/dppo_kill_campaign]   (DPPO=binary to override)
@@ -15,14 +16,17 @@ tiny=(--task risky_bridge --threads 1 --set env.num_envs=16 --set runner.steps_p
 rm -rf "$work"
 mkdir -p "$work"
 bad=0
+mid_run=0
 for ((k = 1; k <= runs; ++k)); do
   dir="$work/run$k"
   "$dppo" train "${tiny[@]}" --set runner.iterations=$iterations --out "$dir" > /dev/null 2>&1 &
   pid=$!
-  sleep "$(awk -v s="$k" 'BEGIN { srand(s); printf "%.2f", 0.2 + 1.8 * rand() }')"
+  sleep "$(awk -v s="$k" -v a="${KILL_MIN:-1.5}" -v b="${KILL_MAX:-6}" \
+    'BEGIN { srand(s); printf "%.2f", a + (b - a) * rand() }')"
   kill -9 "$pid" 2> /dev/null
   wait "$pid" 2> /dev/null
   if [ -f "$dir/latest.pt" ]; then
+    mid_run=$((mid_run + 1))
     "$dppo" train --resume --out "$dir" > "$dir.log" 2>&1 || { echo "run $k: resume failed"; bad=$((bad + 1)); continue; }
   else  # killed before the first checkpoint: start again
     rm -rf "$dir"
@@ -39,5 +43,6 @@ for ((k = 1; k <= runs; ++k)); do
     bad=$((bad + 1))
   fi
 done
-echo "kill -9 campaign: $runs runs, $((runs - bad)) consistent and resumed, $bad inconsistent"
+echo "kill -9 campaign: $runs runs ($mid_run killed after their first checkpoint and resumed)," \
+  "$((runs - bad)) consistent, $bad inconsistent"
 [ "$bad" -eq 0 ]

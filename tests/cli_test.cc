@@ -165,9 +165,9 @@ TEST(Cli, ASecondTrainerOnTheSameRunDirectoryIsRefused) {
   const auto dir = fresh_dir("lock");
   const std::string first =
       std::string(DPPO_CLI) + " train " + kTiny + "--set runner.iterations=100000 --out " +
-      dir.string() + " > /dev/null 2>&1 & pid=$!; while [ ! -f " +
-      (dir / "metrics.jsonl").string() + " ]; do sleep 0.1; done; " + DPPO_CLI + " train " + kTiny +
-      "--out " + dir.string() + " 2>&1; echo rc=$?; kill -9 $pid; wait $pid 2>/dev/null";
+      dir.string() + " > /dev/null 2>&1 & pid=$!; while [ ! -f " + (dir / "latest.pt").string() +
+      " ]; do sleep 0.1; done; " + DPPO_CLI + " train --resume --out " + dir.string() +
+      " 2>&1; echo rc=$?; kill -9 $pid; wait $pid 2>/dev/null";
   const auto r = dppo::testing::run_shell(first);
   EXPECT_NE(r.output.find("another dppo train"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("rc=1"), std::string::npos) << r.output;

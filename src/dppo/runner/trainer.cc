@@ -13,6 +13,7 @@
 #include "dppo/runner/checkpoint.h"
 #include "dppo/runner/env_tensors.h"
 #include "dppo/runner/metrics_log.h"
+#include "dppo/runner/run_lock.h"
 #include "dppo/runner/tensorboard_writer.h"
 #include "dppo/tasks/registry.h"
 #include "dppo/util/files.h"
@@ -101,7 +102,11 @@ void Loop::save(const std::filesystem::path& path) {
 }
 
 TrainResult Loop::run() {
-  std::filesystem::create_directories(options_.run_dir);
+  const RunDirLock lock(options_.run_dir);
+  // temporary files of writes a kill interrupted (the run directory is locked: none is live)
+  for (const auto& entry : std::filesystem::directory_iterator(options_.run_dir)) {
+    if (entry.path().extension() == ".tmp") std::filesystem::remove(entry.path());
+  }
   const auto latest = options_.run_dir / "latest.pt";
   if (options_.resume) state_ = restore_checkpoint(latest, *algorithm_);
   write_file_atomically(options_.run_dir / "config.toml", to_toml(config_));
@@ -133,11 +138,12 @@ TrainResult Loop::run() {
     const double seconds = std::chrono::duration<double>(end - start).count();
     state_.elapsed_seconds += seconds;
     report(episodes, stats, seconds, std::chrono::duration<double>(end - update_start).count());
-    save(latest);
+    // the numbered checkpoint before latest.pt: a kill between them repeats the iteration
     const bool last = state_.iteration == config_.runner.iterations;
     if (state_.iteration % config_.runner.save_interval == 0 || last) {
       save(options_.run_dir / ("checkpoint_" + std::to_string(state_.iteration) + ".pt"));
     }
+    save(latest);
     if (stopping()) {
       result.interrupted = true;
       break;

@@ -48,8 +48,10 @@ uint32_t crc32c(const void* data, size_t size) {
 }
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& bytes) {
+  // a fixed name: a temporary file a kill left behind is reused and renamed by the next write of
+  // the same file (one writer per file; training holds a lock on its run directory)
   auto temporary = path;
-  temporary += ".tmp." + std::to_string(getpid());
+  temporary += ".tmp";
   const int fd = open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw failure(path, std::string("cannot write: ") + std::strerror(errno));
   size_t written = 0;
