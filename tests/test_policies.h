@@ -17,8 +17,8 @@ namespace dppo::testing {
 // of a file in parallel processes).
 inline std::filesystem::path untrained_checkpoint(const TrainConfig& config,
                                                   const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("dppo_test_policies_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("dppo_test_policies_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const auto path = dir / name;
   if (std::filesystem::exists(path)) return path;

@@ -92,8 +92,13 @@ CalibrationResult calibrate_at(LoadedPolicy& loaded, double beta, const Calibrat
     const auto quantiles = loaded.policy->critic_values(obs);
     const auto actions = loaded.policy->action_mean(obs).contiguous();
     env->step({actions.data_ptr<float>(), static_cast<size_t>(actions.numel())});
-    const auto final_values = loaded.policy->critic_values(
-        loaded.policy->normalize(view_rows(env->final_obs(), n, spec.num_obs)));
+    // the critic at the last states of timed-out episodes, only in steps that have one
+    const auto timed_out = env->timed_out();
+    torch::Tensor final_values;
+    if (std::any_of(timed_out.begin(), timed_out.end(), [](uint8_t t) { return t != 0; })) {
+      final_values = loaded.policy->critic_values(
+          loaded.policy->normalize(view_rows(env->final_obs(), n, spec.num_obs)));
+    }
     for (int e = 0; e < n; ++e) {
       Trajectory& t = episodes[e];
       if (t.done) continue;
@@ -103,8 +108,8 @@ CalibrationResult calibrate_at(LoadedPolicy& loaded, double beta, const Calibrat
       if (e == 0 && std::count(o.snapshot_steps.begin(), o.snapshot_steps.end(), step)) {
         result.snapshots.push_back(snapshot(metric, beta, step, t.quantiles.back()));
       }
-      if (!env->terminated()[e] && !env->timed_out()[e]) continue;
-      const double bootstrap = env->timed_out()[e] ? final_values[e].mean().item<double>() : 0.0;
+      if (!env->terminated()[e] && !timed_out[e]) continue;
+      const double bootstrap = timed_out[e] ? final_values[e].mean().item<double>() : 0.0;
       finish(t, bootstrap, loaded.config.ppo.gamma, result.counts);
       t = Trajectory{{}, {}, true};  // free its memory
       --remaining;

@@ -23,10 +23,6 @@ std::string host_name() {
   return gethostname(name, sizeof name - 1) == 0 ? name : "host";
 }
 
-void put_u32(std::string& out, uint32_t v) {
-  for (int b = 0; b < 4; ++b) out.push_back(static_cast<char>((v >> (8 * b)) & 0xff));
-}
-
 }  // namespace
 
 uint32_t masked_crc32c(const std::string& data) {
@@ -92,12 +88,11 @@ void TensorBoardWriter::write(int64_t step,
 void TensorBoardWriter::write_record(const std::string& data) {
   std::string length;
   const uint64_t n = data.size();
-  put_u32(length, static_cast<uint32_t>(n & 0xffffffffu));
-  put_u32(length, static_cast<uint32_t>(n >> 32));
+  append_little_endian(length, n, 8);
   std::string record = length;
-  put_u32(record, masked_crc32c(length));
+  append_little_endian(record, masked_crc32c(length), 4);
   record += data;
-  put_u32(record, masked_crc32c(data));
+  append_little_endian(record, masked_crc32c(data), 4);
   file_.write(record.data(), static_cast<std::streamsize>(record.size()));
   file_.flush();
   if (!file_) throw std::runtime_error(path_.string() + ": write failed");

@@ -23,10 +23,6 @@ std::runtime_error failure(const std::filesystem::path& path, const std::string&
   return std::runtime_error(path.string() + ": " + what);
 }
 
-void put(std::string& out, uint64_t value, int bytes) {
-  for (int b = 0; b < bytes; ++b) out.push_back(static_cast<char>((value >> (8 * b)) & 0xff));
-}
-
 uint64_t get(const std::string& in, size_t offset, int bytes) {
   uint64_t value = 0;
   for (int b = 0; b < bytes; ++b) {
@@ -40,6 +36,10 @@ void sync_or_throw(int fd, const std::filesystem::path& path) {
 }
 
 }  // namespace
+
+void append_little_endian(std::string& out, uint64_t value, int bytes) {
+  for (int b = 0; b < bytes; ++b) out.push_back(static_cast<char>((value >> (8 * b)) & 0xff));
+}
 
 uint32_t crc32c(const void* data, size_t size) {
   boost::crc_optimal<32, 0x1EDC6F41, 0xFFFFFFFF, 0xFFFFFFFF, true, true> crc;
@@ -100,9 +100,9 @@ std::string read_regular_file(const std::filesystem::path& path) {
 
 std::string seal(const std::string& payload) {
   std::string out(kMagic, sizeof kMagic);
-  put(out, kSealVersion, 4);
-  put(out, payload.size(), 8);
-  put(out, crc32c(payload.data(), payload.size()), 4);
+  append_little_endian(out, kSealVersion, 4);
+  append_little_endian(out, payload.size(), 8);
+  append_little_endian(out, crc32c(payload.data(), payload.size()), 4);
   return out + payload;
 }
 

@@ -12,6 +12,10 @@ namespace dppo {
 // CRC-32C (Castagnoli) of `size` bytes.
 uint32_t crc32c(const void* data, size_t size);
 
+// Appends the low `bytes` bytes of `value`, little-endian (the byte order of dppo's and
+// TFRecord's binary headers).
+void append_little_endian(std::string& out, uint64_t value, int bytes);
+
 // Writes `bytes` to a temporary file beside `path`, fsyncs it, renames it over `path` and fsyncs
 // the directory. Throws std::runtime_error naming the path on any failure (the old file stays).
 void write_file_atomically(const std::filesystem::path& path, const std::string& bytes);
