@@ -145,9 +145,9 @@ double inference_ms(const TrainConfig& config, int num_obs, int count) {
                      config.policy);
   torch::NoGradGuard no_grad;
   const auto obs = torch::randn({count, num_obs});
-  policy->action_mean(policy->normalize(obs));
+  policy->deterministic_action(policy->normalize(obs));
   const auto start = Clock::now();
-  for (int k = 0; k < 10; ++k) policy->action_mean(policy->normalize(obs));
+  for (int k = 0; k < 10; ++k) policy->deterministic_action(policy->normalize(obs));
   return seconds(start) * 100.0;
 }
 

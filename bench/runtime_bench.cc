@@ -18,13 +18,13 @@ std::vector<uint8_t> random_policy_file(const std::vector<uint32_t>& widths) {
   const auto put = [&](const void* p, size_t n) {
     bytes.insert(bytes.end(), static_cast<const uint8_t*>(p), static_cast<const uint8_t*>(p) + n);
   };
-  const uint32_t header[] = {dppo::runtime::kVersion,
-                             widths.front(),
-                             widths.back(),
-                             widths.front() - 1,
-                             0,
-                             static_cast<uint32_t>(widths.size() - 1)};
+  const uint32_t header[] = {dppo::runtime::kVersion, widths.front(), widths.back(),
+                             widths.front() - 1, 0};
   put(header, sizeof header);
+  const float action_limit = 0;  // unsquashed (a PPO policy)
+  put(&action_limit, 4);
+  const uint32_t layers = static_cast<uint32_t>(widths.size() - 1);
+  put(&layers, 4);
   put(widths.data(), 4 * widths.size());
   std::mt19937 rng(1);
   std::normal_distribution<float> normal(0.f, 0.05f);

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Rough-terrain runs of the paper's methods (configs/locomotion_rough.toml plus one method's keys),
+# Rough-terrain runs of the paper's methods (configs/rough/: locomotion_rough.toml plus a method's keys),
 # trained across sessions and machines:
 #   experiments/locomotion_rough.sh train [METHOD] [RUN_DIR]  train (or continue) until done or
 #                                                             interrupted
@@ -9,8 +9,8 @@
 #   experiments/locomotion_rough.sh eval  [METHOD] [RUN_DIR]  risk sweep (one robot per tile, 200),
 #                                                             step-up height sweep (10-50 cm, 40
 #                                                             trials, 1.2 m/s) and calibration
-# METHOD: wang (default) | wang_qh | wang_srl | wang_1step | cvar | ppo | ppo1 | ppo2 (the table
-# "The variants of the paper" in README). Results go to results/locomotion_rough/METHOD/; a run
+# METHOD: wang (default) | wang_qh | wang_srl | wang_1step | cvar | dppo | ppo | ppo1 | ppo2 | sac
+# | dsac (configs/rough/, the table "The variants of the paper" in README). Results go to results/locomotion_rough/METHOD/; a run
 # directory that is gone (a new machine) is restored from there first, so `train` always
 # continues the latest saved state. RUN_DIR defaults to runs/experiments/rough_METHOD.
 set -euo pipefail
@@ -21,19 +21,12 @@ run="${3:-runs/experiments/rough_$method}"
 kept="results/locomotion_rough/$method"
 dppo="${DPPO:-build/dppo}"
 
+# the method's config: configs/rough/dppo_METHOD.toml for the DPPO variants, else METHOD.toml
 case "$method" in
-  wang) keys=() ;;
-  wang_qh) keys=(--set critic.loss=quantile_huber) ;;
-  wang_srl) keys=(--set critic.sr_lambda=0.95) ;;
-  wang_1step) keys=(--set critic.sr_lambda=0) ;;
-  cvar) keys=(--set risk.metric=cvar) ;;
-  ppo) keys=(--set critic.kind=expected) ;;
-  ppo1 | ppo2)
-    range="[0, 2]"
-    [ "$method" = ppo2 ] && range="[-0.25, 0.25]"
-    keys=(--set critic.kind=expected --set risk.metric=neutral --set "risk.beta_range=$range"
-          --set policy.critic_sees_beta=true --set locomotion.rewards.shaping=$method) ;;
-  *) echo "unknown method '$method' (wang wang_qh wang_srl wang_1step cvar ppo ppo1 ppo2)" >&2
+  wang | wang_qh | wang_srl | wang_1step | cvar) config="configs/rough/dppo_$method.toml" ;;
+  dppo | ppo | ppo1 | ppo2 | sac | dsac) config="configs/rough/$method.toml" ;;
+  *) echo "unknown method '$method' (wang wang_qh wang_srl wang_1step cvar dppo ppo ppo1 ppo2" \
+          "sac dsac)" >&2
      exit 2 ;;
 esac
 
@@ -51,7 +44,7 @@ case "$action" in
     if [ -f "$run/latest.pt" ]; then
       $dppo train --resume --out "$run"
     else
-      $dppo train --config configs/locomotion_rough.toml "${keys[@]}" --out "$run"
+      $dppo train --config "$config" --out "$run"
     fi
     ;;
   save)
@@ -71,7 +64,7 @@ for line in open(sys.argv[1]):
       --set locomotion.eval_robots_per_tile=1 --out "$kept/risk_table.json"
     $dppo stepup --checkpoint "$run/latest.pt" --trials 40 --speed 1.2 \
       --heights 0.10,0.15,0.20,0.25,0.27,0.30,0.35,0.40,0.41,0.45,0.50 --out "$kept/step_up.json"
-    if [ "${method#ppo}" = "$method" ]; then  # the PPO variants have no value distribution
+    if [ "${method#ppo}" = "$method" ] && [ "$method" != sac ]; then  # no value distribution
       $dppo calibrate --checkpoint "$run/latest.pt" --episodes 100 --snapshot-steps 0,100,300 \
         --out "$kept/calibration.json"
     fi

@@ -39,8 +39,8 @@ TEST(Checkpoint, RoundTripGivesIdenticalActionsValuesAndState) {
   auto loaded = load_policy(dir / "c.pt");
   const auto obs = torch::randn({5, 3});
   torch::NoGradGuard no_grad;
-  EXPECT_TRUE(torch::equal(loaded.policy->action_mean(loaded.policy->normalize(obs)),
-                           policy->action_mean(policy->normalize(obs))));
+  EXPECT_TRUE(torch::equal(loaded.policy->deterministic_action(loaded.policy->normalize(obs)),
+                           policy->deterministic_action(policy->normalize(obs))));
   EXPECT_TRUE(torch::equal(loaded.policy->critic_values(obs), policy->critic_values(obs)));
   EXPECT_TRUE(torch::equal(loaded.policy->actor->std(), policy->actor->std()));
   EXPECT_EQ(loaded.state.iteration, 17);

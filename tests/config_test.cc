@@ -106,7 +106,8 @@ TEST(Config, TomlRoundTripReproducesTheConfig) {
 }
 
 TEST(Config, ShippedConfigsAreValid) {
-  for (const auto& entry : std::filesystem::directory_iterator(DPPO_SOURCE_DIR "/configs")) {
+  for (const auto& entry :
+       std::filesystem::recursive_directory_iterator(DPPO_SOURCE_DIR "/configs")) {
     if (entry.path().extension() != ".toml") continue;
     TrainConfig c;
     EXPECT_NO_THROW({
@@ -114,6 +115,51 @@ TEST(Config, ShippedConfigsAreValid) {
       validate(c);
     }) << entry.path();
   }
+}
+
+void write(const std::filesystem::path& path, const std::string& text) {
+  std::filesystem::create_directories(path.parent_path());
+  std::ofstream(path) << text;
+}
+
+TEST(Config, ABaseFileIsAppliedFirstRelativeToTheFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "dppo_config_base";
+  std::filesystem::remove_all(dir);
+  write(dir / "base.toml", "seed = 7\n[ppo]\ngamma = 0.5\nlambda = 0.6\n");
+  write(dir / "variants/mid.toml", "base = \"../base.toml\"\n[ppo]\nlambda = 0.7\n");
+  write(dir / "variants/leaf.toml", "base = \"mid.toml\"\nseed = 9\n");
+  TrainConfig c;
+  apply_config_file(c, (dir / "variants/leaf.toml").string());
+  EXPECT_EQ(c.seed, 9u);                // the file over its base
+  EXPECT_DOUBLE_EQ(c.ppo.lambda, 0.7);  // the middle over the first base
+  EXPECT_DOUBLE_EQ(c.ppo.gamma, 0.5);   // the first base where nothing overrides it
+  write(dir / "loop.toml", "base = \"loop.toml\"\n");
+  EXPECT_NE(error_of([&] {
+              apply_config_file(c, (dir / "loop.toml").string());
+            }).find("key 'base': more than 8 nested bases"),
+            std::string::npos);
+  write(dir / "number.toml", "base = 3\n");
+  EXPECT_NE(error_of([&] {
+              apply_config_file(c, (dir / "number.toml").string());
+            }).find("number.toml: key 'base': expected the path"),
+            std::string::npos);
+  write(dir / "missing.toml", "base = \"nowhere.toml\"\n");
+  EXPECT_NE(error_of([&] {
+              apply_config_file(c, (dir / "missing.toml").string());
+            }).find("nowhere.toml: cannot open config file"),
+            std::string::npos);
+}
+
+TEST(Config, OffPolicyAlgorithmsNeedTheirCriticKind) {
+  TrainConfig c;
+  c.algorithm = AlgorithmKind::kSac;  // the default critic is quantile
+  EXPECT_NE(error_of([&] { validate(c); }).find("'critic.kind': algorithm = \"sac\" needs"),
+            std::string::npos);
+  c.critic.kind = CriticKind::kExpected;
+  EXPECT_EQ(error_of([&] { validate(c); }), "");
+  c.algorithm = AlgorithmKind::kDsac;
+  EXPECT_NE(error_of([&] { validate(c); }).find("needs critic.kind = \"quantile\""),
+            std::string::npos);
 }
 
 }  // namespace

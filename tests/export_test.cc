@@ -13,7 +13,7 @@
 #include <random>
 #include <sstream>
 
-#include "dppo/algo/ppo.h"
+#include "dppo/algo/make_algorithm.h"
 #include "dppo/export/exported_policy.h"
 #include "dppo/runtime/policy_runtime.h"
 
@@ -35,19 +35,23 @@ fs::path temp_dir() {
 }
 
 // A policy with random weights and normaliser statistics, saved and reloaded like a trained one.
-LoadedPolicy random_policy(const std::string& activation) {
+LoadedPolicy random_policy(const std::string& activation,
+                           AlgorithmKind algorithm = AlgorithmKind::kPpo) {
   torch::manual_seed(5);
   TrainConfig config;
+  config.algorithm = algorithm;
   config.policy.activation = activation;
   config.policy.actor_hidden = {32, 16};
   config.policy.critic_hidden = {24};
   config.critic.num_quantiles = kQuantiles;
-  ActorCritic policy(PolicyShape{kObs, kActions, kBetaColumn, config.critic.outputs()},
-                     config.policy);
-  policy->update_normalizer(torch::randn({256, kObs}) * 2.0 + 0.5);
-  Ppo ppo(policy, config.ppo, config.critic, config.risk.metric, 1, 1, 1);
+  config.sac.action_limit = 2.5;
+  config.sac.replay_size = 64;
+  EnvSpec spec;
+  spec.num_obs = kObs, spec.num_actions = kActions, spec.beta_column = kBetaColumn;
+  const auto trained = make_algorithm(config, spec, 1);
+  trained->policy()->update_normalizer(torch::randn({256, kObs}) * 2.0 + 0.5);
   const auto path = temp_dir() / ("policy_" + activation + ".pt");
-  save_checkpoint(path, config, ppo, {});
+  save_checkpoint(path, config, *trained, {});
   return load_policy(path);
 }
 
@@ -102,6 +106,17 @@ std::map<std::string, torch::Tensor> run_evaluator(const std::string& program,
   return outputs;
 }
 
+// The dependency-free runtime's actions for the inputs, one row at a time.
+torch::Tensor runtime_actions(const fs::path& file, const Inputs& in) {
+  auto policy = runtime::Policy::load(file.string());
+  auto actions = torch::empty({kRows, kActions});
+  for (int64_t r = 0; r < kRows; ++r) {
+    const auto row = in.obs[r].contiguous();
+    policy.act(row.data_ptr<float>(), in.beta[r][0].item<float>(), actions[r].data_ptr<float>());
+  }
+  return actions;
+}
+
 class ExportParity : public testing::TestWithParam<std::string> {};
 
 TEST_P(ExportParity, LibTorchTorchScriptOnnxAndRuntimeAgree) {
@@ -118,7 +133,7 @@ TEST_P(ExportParity, LibTorchTorchScriptOnnxAndRuntimeAgree) {
   const Inputs in = random_inputs();
   torch::NoGradGuard no_grad;
   const auto normalised = loaded.policy->normalize(in.full());
-  const auto reference = loaded.policy->action_mean(normalised);
+  const auto reference = loaded.policy->deterministic_action(normalised);
   const auto reference_quantiles = loaded.policy->critic_values(normalised);
 
   // TorchScript, reloaded from the file
@@ -135,15 +150,8 @@ TEST_P(ExportParity, LibTorchTorchScriptOnnxAndRuntimeAgree) {
   expect_close(python.at("quantiles"), reference_quantiles, "python torchscript quantiles");
 
   // the dependency-free runtime
-  auto runtime_policy = runtime::Policy::load(rt.string());
-  ASSERT_EQ(runtime_policy.num_inputs(), kObs - 1);
-  auto runtime_actions = torch::empty({kRows, kActions});
-  for (int64_t r = 0; r < kRows; ++r) {
-    const auto row = in.obs[r].contiguous();
-    runtime_policy.act(row.data_ptr<float>(), in.beta[r][0].item<float>(),
-                       runtime_actions[r].data_ptr<float>());
-  }
-  expect_close(runtime_actions, reference, "runtime action");
+  ASSERT_EQ(runtime::Policy::load(rt.string()).num_inputs(), kObs - 1);
+  expect_close(runtime_actions(rt, in), reference, "runtime action");
 
   // ONNX: the checker accepts the file, and onnxruntime computes the same outputs
   onnx::ModelProto model;
@@ -165,6 +173,34 @@ TEST_P(ExportParity, LibTorchTorchScriptOnnxAndRuntimeAgree) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Activations, ExportParity, testing::Values("elu", "relu", "tanh"));
+
+// A DSAC actor: the mean head of its two-headed last layer, squashed by action_limit * tanh.
+TEST(ExportSquashed, DsacActorAgreesInLibTorchTorchScriptOnnxAndRuntime) {
+  LoadedPolicy loaded = random_policy("elu", AlgorithmKind::kDsac);
+  EXPECT_THROW(extract_policy(loaded, /*with_critic=*/true), std::runtime_error);
+  const ExportedPolicy exported = extract_policy(loaded, /*with_critic=*/false);
+  ASSERT_EQ(exported.actor.back().outputs, kActions);
+  const auto dir = temp_dir();
+  const auto ts = dir / "policy.ts", onnx_path = dir / "policy.onnx", rt = dir / "policy.bin";
+  write_torchscript(exported, ts.string());
+  write_onnx(exported, onnx_path.string());
+  write_runtime_file(exported, rt.string());
+
+  const Inputs in = random_inputs();
+  torch::NoGradGuard no_grad;
+  const auto reference = loaded.policy->deterministic_action(loaded.policy->normalize(in.full()));
+  EXPECT_LE(reference.abs().max().item<double>(), 2.5);
+  EXPECT_GT(reference.abs().max().item<double>(), 0.5);  // not all near 0: the tanh is exercised
+  expect_close(torch::jit::load(ts.string()).forward({in.obs, in.beta}).toTensor(), reference,
+               "torchscript action");
+  expect_close(runtime_actions(rt, in), reference, "runtime action");
+  const auto onnx =
+      run_evaluator("NODE_PATH=" DPPO_SOURCE_DIR "/.deps/node/node_modules node " DPPO_SOURCE_DIR
+                    "/tests/onnx_eval.js",
+                    onnx_path, in);
+  ASSERT_TRUE(onnx.count("action"));
+  expect_close(onnx.at("action"), reference, "onnx action");
+}
 
 std::vector<uint8_t> runtime_bytes() {
   ExportedPolicy exported = extract_policy(random_policy("elu"), false);
@@ -193,10 +229,10 @@ TEST(RuntimeLoader, RejectsTruncatedCorruptedAndWrongVersionFiles) {
   corrupted[good.size() / 2] ^= 0x40;
   EXPECT_NE(load_error(corrupted).find("checksum"), std::string::npos);
   auto version = good;
-  version[8] = 2;  // version field, then a valid checksum: still refused
+  version[8] = 3;  // version field, then a valid checksum: still refused
   const uint32_t sum = runtime::fnv1a(version.data(), version.size() - 4);
   std::memcpy(version.data() + version.size() - 4, &sum, 4);
-  EXPECT_NE(load_error(version).find("version 2"), std::string::npos) << load_error(version);
+  EXPECT_NE(load_error(version).find("version 3"), std::string::npos) << load_error(version);
   EXPECT_NE(load_error({'x', 'y'}).find("magic"), std::string::npos);
 }
 

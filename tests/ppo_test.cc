@@ -128,7 +128,7 @@ TEST(Ppo, OptimizeRaisesTheProbabilityOfActionsWithPositiveAdvantage) {
   Rollout r(1, 64, s.shape);
   torch::NoGradGuard no_grad;
   r.obs = torch::randn({1, 64, 3});
-  r.means = s.policy->action_mean(r.obs[0]).unsqueeze(0);
+  r.means = s.policy->actor->mean(r.obs[0]).unsqueeze(0);
   r.actions = r.means + 0.5;  // every action half a unit above the mean
   r.log_probs = s.policy->actor->log_prob(r.means[0], r.actions[0]).unsqueeze(0);
   r.advantages = torch::ones({1, 64});
@@ -141,7 +141,7 @@ TEST(Ppo, OptimizeRaisesTheProbabilityOfActionsWithPositiveAdvantage) {
     ppo.optimize(r, generator);
   }
   const auto after =
-      s.policy->actor->log_prob(s.policy->action_mean(r.obs[0]), r.actions[0]).mean();
+      s.policy->actor->log_prob(s.policy->actor->mean(r.obs[0]), r.actions[0]).mean();
   EXPECT_GT(after.item<double>(), before);
 }
 
@@ -155,7 +155,7 @@ TEST(Ppo, AdaptiveScheduleDividesTheRateByOnePointFiveWhenTheKlIsTooLarge) {
   {
     torch::NoGradGuard no_grad;
     r.obs = torch::randn({1, 32, 3});
-    r.means = s.policy->action_mean(r.obs[0]).unsqueeze(0);
+    r.means = s.policy->actor->mean(r.obs[0]).unsqueeze(0);
     r.actions = r.means + torch::randn({1, 32, 2});
     r.log_probs = s.policy->actor->log_prob(r.means[0], r.actions[0]).unsqueeze(0);
   }

@@ -106,7 +106,8 @@ TEST(LocomotionConfig, ShapingBaselinesNeedACriticThatSeesBeta) {
   }
   config.policy.critic_sees_beta = true;
   EXPECT_NO_THROW(validate(config));
-  for (const char* file : {"locomotion_flat_ppo1.toml", "locomotion_flat_ppo2.toml"}) {
+  for (const char* file :
+       {"flat/ppo1.toml", "flat/ppo2.toml", "rough/ppo1.toml", "rough/ppo2.toml"}) {
     TrainConfig shipped;
     apply_config_file(shipped, std::string(DPPO_SOURCE_DIR) + "/configs/" + file);
     EXPECT_NO_THROW(validate(shipped)) << file;

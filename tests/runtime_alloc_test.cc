@@ -25,12 +25,13 @@ namespace dppo {
 namespace {
 
 std::vector<uint8_t> small_policy_file() {
-  // 3 observations (beta in column 1), one hidden layer of 4, 2 actions; all weights 0.5
+  // 3 observations (beta in column 1), one hidden layer of 4, 2 actions; all weights 0.5; a
+  // version 1 file (no action limit field), which the runtime still reads
   std::vector<uint8_t> bytes(runtime::kMagic, runtime::kMagic + 8);
   const auto put = [&](const void* p, size_t n) {
     bytes.insert(bytes.end(), static_cast<const uint8_t*>(p), static_cast<const uint8_t*>(p) + n);
   };
-  const uint32_t header[] = {runtime::kVersion, 3, 2, 1, 0, 2, 3, 4, 2};
+  const uint32_t header[] = {1, 3, 2, 1, 0, 2, 3, 4, 2};
   put(header, sizeof header);
   std::vector<float> floats = {0, 0, 0, 1, 1, 1};
   floats.resize(floats.size() + 4 * 3 + 4 + 2 * 4 + 2, 0.5f);

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-#include "dppo/algo/ppo.h"
+#include "dppo/algo/make_algorithm.h"
 #include "dppo/runner/checkpoint.h"
 #include "dppo/tasks/registry.h"
 
@@ -24,11 +24,7 @@ inline std::filesystem::path untrained_checkpoint(const TrainConfig& config,
   if (std::filesystem::exists(path)) return path;
   const EnvSpec spec = make_task(config, {}, 1)->spec();
   torch::manual_seed(0);
-  ActorCritic policy(
-      PolicyShape{spec.num_obs, spec.num_actions, spec.beta_column, config.critic.outputs()},
-      config.policy);
-  Ppo ppo(policy, config.ppo, config.critic, config.risk.metric, 1, 1, 1);
-  save_checkpoint(path, config, ppo, {});
+  save_checkpoint(path, config, *make_algorithm(config, spec, 1), {});
   return path;
 }
 

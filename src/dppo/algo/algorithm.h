@@ -51,6 +51,8 @@ class Algorithm {
   // top-level keys of a checkpoint archive.
   virtual void save(torch::serialize::OutputArchive& archive) const = 0;
   virtual void load(torch::serialize::InputArchive& archive) = 0;
+  // What a user should know at the start of a run (e.g. the replay buffer's memory); "" = nothing.
+  virtual std::string summary() const { return ""; }
 };
 
 }  // namespace dppo

@@ -36,7 +36,7 @@ torch::Tensor Ppo::act(const torch::Tensor& raw) {
   if (t == 0) r.action_std = policy_->actor->std().detach().clone();
   policy_->update_normalizer(raw);
   const auto obs = policy_->normalize(raw);
-  const auto mean = policy_->action_mean(obs);
+  const auto mean = policy_->actor->mean(obs);
   const auto actions = mean + r.action_std * torch::randn(mean.sizes(), generator_);
   r.obs[t] = obs;
   r.actions[t] = actions;
@@ -209,7 +209,7 @@ UpdateStats Ppo::optimize(const Rollout& r, torch::Generator& generator) {
       const auto adv_b = advantages.index_select(0, index);
 
       // policy: clipped surrogate on the probability ratio
-      const auto means = policy_->action_mean(obs_b);
+      const auto means = policy_->actor->mean(obs_b);
       double kl = 0;
       adapt_learning_rate(old_means.index_select(0, index), r.action_std, means, kl);
       const auto log_probs = policy_->actor->log_prob(means, actions.index_select(0, index));

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -182,12 +183,31 @@ void apply_config_text(TrainConfig& config, std::string_view text, const std::st
   apply_table(all, parse(text, source), "", source);
 }
 
-void apply_config_file(TrainConfig& config, const std::string& path) {
+namespace {
+
+// A file's `base = "other.toml"` (relative to the file) is applied first, then the file's keys.
+void apply_config_file(TrainConfig& config, const std::filesystem::path& path, int depth) {
+  if (depth > 8) throw ConfigError(path.string() + ": key 'base': more than 8 nested bases");
   std::ifstream file(path);
-  if (!file) throw ConfigError(path + ": cannot open config file");
+  if (!file) throw ConfigError(path.string() + ": cannot open config file");
   std::stringstream text;
   text << file.rdbuf();
-  apply_config_text(config, text.str(), path);
+  toml::table table = parse(text.str(), path.string());
+  if (const auto* base = table.get("base")) {
+    if (!base->is_string()) {
+      throw ConfigError(path.string() + ": key 'base': expected the path of a config file");
+    }
+    apply_config_file(config, path.parent_path() / *base->value<std::string>(), depth + 1);
+    table.erase("base");
+  }
+  auto all = fields(config);
+  apply_table(all, table, "", path.string());
+}
+
+}  // namespace
+
+void apply_config_file(TrainConfig& config, const std::string& path) {
+  apply_config_file(config, std::filesystem::path(path), 0);
 }
 
 void apply_override(TrainConfig& config, std::string_view assignment) {
@@ -209,6 +229,24 @@ void apply_override(TrainConfig& config, std::string_view assignment) {
   apply_config_text(config, text, "--set");
 }
 
+namespace {
+
+// SAC learns an expected Q, DSAC a quantile one: the critic kind must say the same.
+void validate_algorithm(const TrainConfig& config) {
+  const bool sac = config.algorithm == AlgorithmKind::kSac;
+  const bool dsac = config.algorithm == AlgorithmKind::kDsac;
+  if ((sac && config.critic.distributional()) || (dsac && !config.critic.distributional())) {
+    throw ConfigError(std::string("config: key 'critic.kind': algorithm = \"") +
+                      std::string(kAlgorithmNames.name(config.algorithm)) +
+                      "\" needs critic.kind = \"" + (sac ? "expected" : "quantile") + "\"");
+  }
+  if ((sac || dsac) && config.sac.batch_size > config.sac.replay_size) {
+    throw ConfigError("config: key 'sac.batch_size': larger than sac.replay_size");
+  }
+}
+
+}  // namespace
+
 void validate(const TrainConfig& config) {
   const RiskMetric metric = config.risk.metric;
   const auto& range = config.risk.beta_range;
@@ -223,6 +261,7 @@ void validate(const TrainConfig& config) {
             << "] is not a valid range for " << sign_convention(metric);
     throw ConfigError(message.str());
   }
+  validate_algorithm(config);
   validate_task_configs(config);
 }
 

@@ -13,7 +13,8 @@
 namespace dppo {
 
 // Applies the keys of a TOML file to `config`; unknown keys, wrong types and out-of-range values
-// throw ConfigError naming `path` and the key.
+// throw ConfigError naming `path` and the key. A top-level `base = "file.toml"` (relative to the
+// file) is applied first: a variant is its differences from a base config.
 void apply_config_file(TrainConfig& config, const std::string& path);
 // The same for TOML text; `source` names it in errors.
 void apply_config_text(TrainConfig& config, std::string_view text, const std::string& source);

@@ -1,4 +1,5 @@
-// The keys of the core sections (task, seed, env, risk, policy, critic, ppo, runner); each
+// The keys of the core sections (task, seed, algorithm, env, risk, policy, critic, ppo, sac,
+// runner); each
 // task declares its own keys in its folder.
 #include "dppo/config/config_file.h"
 
@@ -8,6 +9,8 @@ std::vector<Field> core_fields(TrainConfig& c) {
   return {
       {"task", &c.task, "task to train (see `dppo train --help` for the list)"},
       {"seed", &c.seed, "seed of every random generator of the run", 0, 1e18},
+      choice_field("algorithm", &c.algorithm, kAlgorithmNames,
+                   "ppo (PPO / DPPO by critic.kind) | sac | dsac (off-policy, section [sac])"),
       {"env.num_envs", &c.env.num_envs, "parallel environment instances", 1, 1 << 20},
       {"env.num_threads", &c.env.num_threads, "env stepping threads, 0 = all cores", 0, 256},
       choice_field("risk.metric", &c.risk.metric, kRiskMetricNames,
@@ -49,6 +52,24 @@ std::vector<Field> core_fields(TrainConfig& c) {
       {"ppo.gamma", &c.ppo.gamma, "discount factor", 0, 1},
       {"ppo.lambda", &c.ppo.lambda, "GAE lambda", 0, 1},
       {"ppo.normalize_advantages", &c.ppo.normalize_advantages, "advantages to mean 0, std 1"},
+      {"sac.actor_learning_rate", &c.sac.actor_learning_rate, "actor Adam learning rate", 1e-9, 1},
+      {"sac.critic_learning_rate", &c.sac.critic_learning_rate, "critics' Adam learning rate", 1e-9,
+       1},
+      {"sac.initial_alpha", &c.sac.initial_alpha, "initial entropy temperature", 1e-9, 1e6},
+      {"sac.alpha_learning_rate", &c.sac.alpha_learning_rate,
+       "temperature Adam learning rate (0 = fixed temperature)", 0, 1},
+      {"sac.target_entropy_per_action", &c.sac.target_entropy_per_action,
+       "target entropy / number of actions (Haarnoja et al.: -1)", -100, 100},
+      {"sac.polyak", &c.sac.polyak, "target networks: polyak * target + (1 - polyak) * online", 0,
+       1},
+      {"sac.max_grad_norm", &c.sac.max_grad_norm, "gradient norm clip", 0, 1e9},
+      {"sac.gamma", &c.sac.gamma, "discount factor", 0, 1},
+      {"sac.action_limit", &c.sac.action_limit, "actions are action_limit * tanh(u)", 1e-6, 1e6},
+      {"sac.replay_size", &c.sac.replay_size, "replay buffer capacity (transitions)", 1, 1e9},
+      {"sac.batch_size", &c.sac.batch_size, "transitions per gradient step", 1, 1e7},
+      {"sac.gradient_steps", &c.sac.gradient_steps, "gradient steps per iteration", 1, 1e6},
+      {"sac.learning_starts", &c.sac.learning_starts,
+       "transitions of uniform random actions before the first update", 0, 1e9},
       {"runner.iterations", &c.runner.iterations, "training iterations", 0, 1e9},
       {"runner.steps_per_env", &c.runner.steps_per_env, "rollout length per iteration", 1, 1e6},
       {"runner.save_interval", &c.runner.save_interval, "iterations between numbered checkpoints",

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "dppo/algo/ppo_config.h"
+#include "dppo/algo/sac_config.h"
 #include "dppo/nn/policy_config.h"
 #include "dppo/risk/risk_config.h"
 #include "dppo/tasks/locomotion/locomotion_config.h"
@@ -31,11 +32,13 @@ struct RunnerConfig {
 struct TrainConfig {
   std::string task = "risky_bridge";
   uint64_t seed = 1;
+  AlgorithmKind algorithm = AlgorithmKind::kPpo;
   EnvConfig env;
   RiskConfig risk;
   PolicyConfig policy;
   CriticConfig critic;
   PpoConfig ppo;
+  SacConfig sac;  // algorithm = sac | dsac
   RunnerConfig runner;
   // task sections (each task's keys are declared in its folder, its section listed in
   // tasks/registry.cc)

@@ -90,7 +90,7 @@ CalibrationResult calibrate_at(LoadedPolicy& loaded, double beta, const Calibrat
   while (remaining > 0) {
     const auto obs = loaded.policy->normalize(view_rows(env->obs(), n, spec.num_obs));
     const auto quantiles = loaded.policy->critic_values(obs);
-    const auto actions = loaded.policy->action_mean(obs).contiguous();
+    const auto actions = loaded.policy->deterministic_action(obs).contiguous();
     env->step({actions.data_ptr<float>(), static_cast<size_t>(actions.numel())});
     // the critic at the last states of timed-out episodes, only in steps that have one
     const auto timed_out = env->timed_out();

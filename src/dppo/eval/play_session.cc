@@ -118,7 +118,8 @@ void PlaySession::step(const TeleopState& state) {
     // the env writes the new command into its observation at this step's end (20 ms later)
     s.envs[r]->observe(obs[r].data_ptr<float>());
   }
-  const auto actions = s.loaded.policy->action_mean(s.loaded.policy->normalize(obs)).contiguous();
+  const auto actions =
+      s.loaded.policy->deterministic_action(s.loaded.policy->normalize(obs)).contiguous();
   for (int r = 0; r < n; ++r) {
     auto& env = *s.envs[r];
     const auto result = env.step(actions[r].data_ptr<float>(), s.rng);

@@ -34,7 +34,8 @@ Episodes run_episodes(LoadedPolicy& loaded, double beta, int episodes, uint64_t 
   int remaining = episodes;
   while (remaining > 0) {
     const auto raw = view_rows(env->obs(), episodes, spec.num_obs);
-    const auto actions = loaded.policy->action_mean(loaded.policy->normalize(raw)).contiguous();
+    const auto actions =
+        loaded.policy->deterministic_action(loaded.policy->normalize(raw)).contiguous();
     env->step({actions.data_ptr<float>(), static_cast<size_t>(actions.numel())});
     for (auto& e : env->take_finished_episodes()) {
       if (finished[e.env]) continue;
@@ -115,7 +116,16 @@ double RiskSweepRow::task_metric(const std::string& name) const {
 
 std::string algorithm_name(const TrainConfig& config) {
   if (const auto shaping = reward_shaping(config)) return shaping->name;
-  return config.critic.distributional() ? "dppo-" + to_string(config.risk.metric) : "ppo";
+  const std::string metric = to_string(config.risk.metric);
+  switch (config.algorithm) {
+    case AlgorithmKind::kSac:
+      return "sac";
+    case AlgorithmKind::kDsac:
+      return "dsac-" + metric;
+    case AlgorithmKind::kPpo:
+      break;
+  }
+  return config.critic.distributional() ? "dppo-" + metric : "ppo";
 }
 
 std::vector<double> default_sweep_betas(const TrainConfig& config) {

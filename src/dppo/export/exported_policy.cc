@@ -46,6 +46,17 @@ ExportedPolicy extract_policy(const LoadedPolicy& loaded, bool with_critic) {
     out.scale.assign(shape.num_obs, 1.f);
   }
   out.actor = dense_layers(policy->actor->net());
+  if (policy->actor->state_dependent_std()) {  // keep the mean head of the last layer
+    DenseLayer& last = out.actor.back();
+    last.outputs = shape.num_actions;
+    last.weight.resize(last.outputs * last.inputs);
+    last.bias.resize(last.outputs);
+  }
+  out.action_limit = shape.action_limit;
+  if (with_critic && shape.squashed()) {
+    throw std::runtime_error(
+        "the critic of a SAC / DSAC policy is Q(s, a); only the actor exports");
+  }
   if (with_critic) {
     out.critic = dense_layers(policy->critic);
     const auto columns = policy->critic_columns();

@@ -161,7 +161,15 @@ void write_onnx(const ExportedPolicy& p, const std::string& path) {
   insert_beta(g, p);
   g.node("Sub", {"full_obs", g.floats("obs_mean", p.mean, {p.num_obs})}, "centred_obs");
   g.node("Mul", {"centred_obs", g.floats("obs_scale", p.scale, {p.num_obs})}, "normalised_obs");
-  g.mlp("normalised_obs", p.actor, "actor", p.activation, "action");
+  if (p.action_limit > 0) {  // SAC: action_limit * tanh(actor output)
+    g.mlp("normalised_obs", p.actor, "actor", p.activation, "actor_output");
+    g.node("Tanh", {"actor_output"}, "squashed_action");
+    g.node("Mul",
+           {"squashed_action", g.floats("action_limit", {static_cast<float>(p.action_limit)}, {1})},
+           "action");
+  } else {
+    g.mlp("normalised_obs", p.actor, "actor", p.activation, "action");
+  }
 
   if (!p.critic.empty()) {
     g.io(false, "quantiles", p.critic.back().outputs);

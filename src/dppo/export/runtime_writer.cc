@@ -41,6 +41,8 @@ void write_runtime_file(const ExportedPolicy& policy, const std::string& path) {
   w.u32(policy.num_actions);
   w.u32(policy.beta_column);
   w.u32(activation_code(policy.activation));
+  const float limit = static_cast<float>(policy.action_limit);
+  w.raw(&limit, 4);
   w.u32(policy.actor.size());
   w.u32(policy.actor.front().inputs);
   for (const auto& layer : policy.actor) w.u32(layer.outputs);

@@ -55,7 +55,13 @@ void write_torchscript(const ExportedPolicy& p, const std::string& path) {
   const std::string normalised = "    x = torch.cat([obs[:, :" + c + "], beta, obs[:, " + c +
                                  ":]], 1)\n" + "    x = (x - self.mean) * self.scale\n";
   std::string script = "def forward(self, obs: Tensor, beta: Tensor) -> Tensor:\n" + normalised +
-                       mlp_script(module, p.actor, "actor", p.activation) + "    return x\n";
+                       mlp_script(module, p.actor, "actor", p.activation);
+  if (p.action_limit > 0) {
+    module.register_parameter("action_limit", torch::tensor(static_cast<float>(p.action_limit)),
+                              false);
+    script += "    x = torch.tanh(x) * self.action_limit\n";
+  }
+  script += "    return x\n";
   if (!p.critic.empty()) {
     module.register_buffer("critic_columns", torch::tensor(p.critic_columns, torch::kLong));
     script += "def quantiles(self, obs: Tensor, beta: Tensor) -> Tensor:\n" + normalised +

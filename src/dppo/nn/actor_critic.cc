@@ -6,15 +6,18 @@ ActorCriticImpl::ActorCriticImpl(const PolicyShape& shape, const PolicyConfig& c
     : shape_(shape), normalize_(config.normalize_observations) {
   std::vector<int64_t> columns;
   for (int64_t c = 0; c < shape.num_obs; ++c) {
-    if (c != shape.beta_column || config.critic_sees_beta) columns.push_back(c);
+    // a Q critic always reads beta: its future actions are those of the beta-conditioned actor
+    if (c != shape.beta_column || config.critic_sees_beta || shape.squashed()) columns.push_back(c);
   }
   critic_columns_ = torch::tensor(columns, torch::kLong);
-  actor = register_module(
-      "actor", GaussianActor(shape.num_obs, shape.num_actions, config.actor_hidden,
-                             config.activation, config.init_noise_std, config.min_noise_std));
-  critic =
-      register_module("critic", make_mlp(static_cast<int64_t>(columns.size()), config.critic_hidden,
-                                         shape.critic_outputs, config.activation));
+  actor =
+      register_module("actor", GaussianActor(shape.num_obs, shape.num_actions, config.actor_hidden,
+                                             config.activation, config.init_noise_std,
+                                             config.min_noise_std, shape.squashed()));
+  const int64_t critic_inputs =
+      static_cast<int64_t>(columns.size()) + (shape.squashed() ? shape.num_actions : 0);
+  critic = register_module("critic", make_mlp(critic_inputs, config.critic_hidden,
+                                              shape.critic_outputs, config.activation));
   normalizer = register_module("normalizer", EmpiricalNormalizer(shape.num_obs));
 }
 
@@ -26,8 +29,19 @@ void ActorCriticImpl::update_normalizer(const torch::Tensor& raw_obs) {
   if (normalize_) normalizer->update(raw_obs);
 }
 
+torch::Tensor ActorCriticImpl::deterministic_action(const torch::Tensor& obs) {
+  const auto mean = actor->mean(obs);
+  return shape_.squashed() ? shape_.action_limit * torch::tanh(mean) : mean;
+}
+
 torch::Tensor ActorCriticImpl::critic_values(const torch::Tensor& obs) {
+  if (shape_.squashed()) return q_values(obs, torch::tanh(actor->mean(obs)));
   return critic->forward(obs.index_select(1, critic_columns_));
+}
+
+torch::Tensor ActorCriticImpl::q_input(const torch::Tensor& obs,
+                                       const torch::Tensor& squashed_actions) const {
+  return torch::cat({obs.index_select(1, critic_columns_), squashed_actions}, 1);
 }
 
 }  // namespace dppo

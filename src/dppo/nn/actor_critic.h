@@ -1,5 +1,8 @@
 // The policy of a run: observation normaliser, Gaussian actor (sees beta) and critic (by default
 // does not: the beta column is removed from its input). One module, saved and loaded as a whole.
+// PPO's actor is a Gaussian with a state-independent std whose mean is the action; SAC's is a
+// tanh-squashed Gaussian with a state-dependent std, its action limit * tanh(mean), and its critic
+// is Q(s, a): it reads the squashed action a / limit in [-1, 1] after the observation columns.
 #pragma once
 
 #include <torch/torch.h>
@@ -14,6 +17,8 @@ struct PolicyShape {
   int64_t num_actions = 0;
   int64_t beta_column = -1;    // -1: the task has no beta
   int64_t critic_outputs = 1;  // 1 = expected value, N = quantiles
+  double action_limit = 0;     // 0 = Gaussian actor (PPO); > 0 = squashed to [-limit, limit] (SAC)
+  bool squashed() const { return action_limit > 0; }  // and then the critic is Q(s, a)
 };
 
 class ActorCriticImpl : public torch::nn::Module {
@@ -25,8 +30,16 @@ class ActorCriticImpl : public torch::nn::Module {
   const torch::Tensor& critic_columns() const { return critic_columns_; }
   torch::Tensor normalize(const torch::Tensor& raw_obs);  // [B, num_obs]
   void update_normalizer(const torch::Tensor& raw_obs);   // no-op when normalisation is off
-  torch::Tensor action_mean(const torch::Tensor& obs) { return actor->mean(obs); }
-  torch::Tensor critic_values(const torch::Tensor& obs);  // [B, critic_outputs]
+  // the action the policy takes deterministically (eval, export, play): the mean, squashed by SAC
+  torch::Tensor deterministic_action(const torch::Tensor& obs);
+  // V(s) [B, critic_outputs]; a Q critic is evaluated at the deterministic action
+  torch::Tensor critic_values(const torch::Tensor& obs);
+  // Q(s, a) of a squashed policy for normalised obs and squashed actions in [-1, 1]
+  torch::Tensor q_values(const torch::Tensor& obs, const torch::Tensor& squashed_actions) {
+    return critic->forward(q_input(obs, squashed_actions));
+  }
+  // what a Q critic reads: its observation columns, then the squashed action
+  torch::Tensor q_input(const torch::Tensor& obs, const torch::Tensor& squashed_actions) const;
 
   GaussianActor actor{nullptr};
   torch::nn::Sequential critic{nullptr};

@@ -5,6 +5,10 @@
 
 namespace dppo {
 
+namespace {
+constexpr double kMaxLogStd = 2.0;  // a state-dependent std above e^2 only saturates the tanh
+}  // namespace
+
 torch::nn::Sequential make_mlp(int64_t inputs, const std::vector<int>& hidden, int64_t outputs,
                                const std::string& activation) {
   torch::nn::Sequential net;
@@ -52,13 +56,37 @@ torch::Tensor EmpiricalNormalizerImpl::forward(const torch::Tensor& x) const {
 
 GaussianActorImpl::GaussianActorImpl(int64_t inputs, int64_t actions,
                                      const std::vector<int>& hidden, const std::string& activation,
-                                     double init_std, double min_std)
-    : min_log_std_(std::log(std::max(min_std, 1e-8))) {
-  net_ = register_module("net", make_mlp(inputs, hidden, actions, activation));
-  log_std_ = register_parameter("log_std", torch::full({actions}, std::log(init_std)));
+                                     double init_std, double min_std, bool state_dependent_std)
+    : actions_(actions),
+      state_dependent_(state_dependent_std),
+      min_log_std_(std::log(std::max(min_std, 1e-8))) {
+  net_ = register_module(
+      "net", make_mlp(inputs, hidden, state_dependent_ ? 2 * actions : actions, activation));
+  if (!state_dependent_) {
+    log_std_ = register_parameter("log_std", torch::full({actions}, std::log(init_std)));
+    return;
+  }
+  // the log-std head starts at log(init_std) everywhere: zero weights, bias log(init_std)
+  torch::NoGradGuard no_grad;
+  auto* last = net_->ptr(net_->size() - 1)->as<torch::nn::LinearImpl>();
+  last->weight.slice(0, actions).zero_();
+  last->bias.slice(0, actions).fill_(std::log(init_std));
+}
+
+torch::Tensor GaussianActorImpl::mean(const torch::Tensor& obs) {
+  const auto out = net_->forward(obs);
+  return state_dependent_ ? out.slice(-1, 0, actions_) : out;
+}
+
+std::pair<torch::Tensor, torch::Tensor> GaussianActorImpl::mean_and_log_std(
+    const torch::Tensor& obs) {
+  if (!state_dependent_) throw std::logic_error("mean_and_log_std: the std is state-independent");
+  const auto out = net_->forward(obs);
+  return {out.slice(-1, 0, actions_), out.slice(-1, actions_).clamp(min_log_std_, kMaxLogStd)};
 }
 
 torch::Tensor GaussianActorImpl::std() const {
+  if (state_dependent_) throw std::logic_error("std(): the std is state-dependent");
   return torch::clamp_min(log_std_, min_log_std_).exp();
 }
 

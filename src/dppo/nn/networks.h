@@ -5,6 +5,7 @@
 #include <torch/torch.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dppo {
@@ -30,20 +31,29 @@ class EmpiricalNormalizerImpl : public torch::nn::Module {
 };
 TORCH_MODULE(EmpiricalNormalizer);
 
-// Diagonal Gaussian over actions with a state-independent, clamped log-std.
+// Diagonal Gaussian over actions with a clamped log-std: state-independent (a parameter, PPO) or
+// state-dependent (SAC: the net's last layer has a second head of `actions` log-std outputs, so
+// its first `actions` rows are the mean).
 class GaussianActorImpl : public torch::nn::Module {
  public:
   GaussianActorImpl(int64_t inputs, int64_t actions, const std::vector<int>& hidden,
-                    const std::string& activation, double init_std, double min_std);
-  torch::Tensor mean(const torch::Tensor& obs) { return net_->forward(obs); }
+                    const std::string& activation, double init_std, double min_std,
+                    bool state_dependent_std = false);
+  torch::Tensor mean(const torch::Tensor& obs);  // [B, actions]
+  // mean and clamped log-std [B, actions] each, from one pass (state-dependent std only)
+  std::pair<torch::Tensor, torch::Tensor> mean_and_log_std(const torch::Tensor& obs);
   const torch::nn::Sequential& net() const { return net_; }
-  torch::Tensor std() const;  // [actions]
+  bool state_dependent_std() const { return state_dependent_; }
+  int64_t actions() const { return actions_; }
+  torch::Tensor std() const;  // [actions], state-independent std only
   torch::Tensor log_prob(const torch::Tensor& mean, const torch::Tensor& actions) const;  // [B]
   torch::Tensor entropy() const;                                                          // []
 
  private:
   torch::nn::Sequential net_{nullptr};
   torch::Tensor log_std_;
+  int64_t actions_;
+  bool state_dependent_;
   double min_log_std_;
 };
 TORCH_MODULE(GaussianActor);

@@ -17,14 +17,20 @@ torch::Tensor shape_tensor(const PolicyShape& s) {
   return torch::tensor({s.num_obs, s.num_actions, s.beta_column, s.critic_outputs}, torch::kLong);
 }
 
-PolicyShape shape_from(const torch::Tensor& t) {
-  return {t[0].item<int64_t>(), t[1].item<int64_t>(), t[2].item<int64_t>(), t[3].item<int64_t>()};
-}
-
 torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const std::string& key) {
   torch::Tensor t;
   archive.read(key, t);
   return t;
+}
+
+// The policy's shape; "action_limit" is absent in checkpoints written before SAC existed.
+PolicyShape read_shape(torch::serialize::InputArchive& archive) {
+  const auto t = read_tensor(archive, "shape");
+  PolicyShape shape{t[0].item<int64_t>(), t[1].item<int64_t>(), t[2].item<int64_t>(),
+                    t[3].item<int64_t>()};
+  torch::Tensor limit;
+  if (archive.try_read("action_limit", limit)) shape.action_limit = limit.item<double>();
+  return shape;
 }
 
 // Checkpoints are sealed (util/files.h): a damaged file is rejected before LibTorch parses any
@@ -84,6 +90,8 @@ void save_checkpoint(const std::filesystem::path& path, const TrainConfig& confi
   archive.write("format_version", torch::tensor(kFormatVersion));
   archive.write("config", c10::IValue(to_toml(config)));
   archive.write("shape", shape_tensor(algorithm.policy()->shape()));
+  archive.write("action_limit",
+                torch::tensor(algorithm.policy()->shape().action_limit, torch::kFloat64));
   algorithm.save(archive);
   archive.write("iteration", torch::tensor(state.iteration));
   archive.write("total_steps", torch::tensor(state.total_steps));
@@ -98,10 +106,11 @@ void save_checkpoint(const std::filesystem::path& path, const TrainConfig& confi
 TrainingState restore_checkpoint(const std::filesystem::path& path, Algorithm& algorithm) {
   torch::serialize::InputArchive archive;
   open_archive(archive, path);
-  const PolicyShape saved = shape_from(read_tensor(archive, "shape"));
+  const PolicyShape saved = read_shape(archive);
   const PolicyShape& current = algorithm.policy()->shape();
   if (saved.num_obs != current.num_obs || saved.num_actions != current.num_actions ||
-      saved.critic_outputs != current.critic_outputs) {
+      saved.critic_outputs != current.critic_outputs ||
+      saved.action_limit != current.action_limit) {
     throw std::runtime_error(path.string() + ": checkpoint shape does not match the config");
   }
   algorithm.load(archive);
@@ -113,7 +122,7 @@ LoadedPolicy load_policy(const std::filesystem::path& path) {
   open_archive(archive, path);
   LoadedPolicy loaded;
   loaded.config = read_config(archive, path);
-  loaded.policy = ActorCritic(shape_from(read_tensor(archive, "shape")), loaded.config.policy);
+  loaded.policy = ActorCritic(read_shape(archive), loaded.config.policy);
   torch::serialize::InputArchive policy_archive;
   archive.read("policy", policy_archive);
   loaded.policy->load(policy_archive);

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <optional>
 
-#include "dppo/algo/ppo.h"
+#include "dppo/algo/make_algorithm.h"
 #include "dppo/config/config_file.h"
 #include "dppo/runner/checkpoint.h"
 #include "dppo/runner/env_tensors.h"
@@ -23,16 +23,6 @@ namespace dppo {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// The algorithm of a config on envs of this spec.
-std::unique_ptr<Algorithm> make_algorithm(const TrainConfig& config, const EnvSpec& spec,
-                                          int num_envs) {
-  const PolicyShape shape{spec.num_obs, spec.num_actions, spec.beta_column,
-                          config.critic.outputs()};
-  return std::make_unique<Ppo>(ActorCritic(shape, config.policy), config.ppo, config.critic,
-                               config.risk.metric, num_envs, config.runner.steps_per_env,
-                               config.seed);
-}
 
 class Loop {
  public:
@@ -122,6 +112,9 @@ TrainResult Loop::run() {
   }
   env_->reset(mix_seed(config_.seed, state_.iteration));
   env_->set_trained_steps(state_.total_steps / env_->num_envs());
+  if (const auto summary = algorithm_->summary(); options_.print_progress && !summary.empty()) {
+    std::printf("%s\n", summary.c_str());
+  }
   TrainResult result;
   while (state_.iteration < config_.runner.iterations) {
     const auto start = Clock::now();
@@ -190,7 +183,8 @@ void Loop::report(const std::vector<EpisodeRecord>& episodes, const UpdateStats&
   std::printf("it %5lld/%d | %7.0f steps/s | return %8.3f | len %6.1f",
               static_cast<long long>(state_.iteration), config_.runner.iterations, steps_per_second,
               seen(summary.mean_return), seen(summary.mean_length));
-  for (const char* name : {"value_loss", "surrogate_loss", "entropy", "learning_rate"}) {
+  for (const char* name : {"value_loss", "surrogate_loss", "critic_loss", "actor_loss", "entropy",
+                           "learning_rate", "alpha"}) {
     const double value = stat(stats, name);
     if (!std::isnan(value)) std::printf(" | %s %.4g", name, value);
   }

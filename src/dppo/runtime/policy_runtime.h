@@ -3,11 +3,13 @@
 //
 // File format (little endian), written by `dppo export --format runtime`:
 //   char[8]   magic "DPPOPOL\0"
-//   uint32    version (1)
+//   uint32    version (2; version 1 files, without action_limit, are read too)
 //   uint32    num_obs        observations the policy was trained on, beta included
 //   uint32    num_actions
 //   uint32    beta_column    index of beta among the num_obs observations
 //   uint32    activation     0 = elu, 1 = relu, 2 = tanh
+//   float32   action_limit   0 = the action is the last layer's output; > 0 = action_limit *
+//                            tanh(output) (a SAC / DSAC policy)
 //   uint32    num_layers     L linear layers
 //   uint32[L+1] widths       widths[0] = num_obs, widths[L] = num_actions
 //   float32[num_obs] mean, float32[num_obs] scale   normalised obs = (obs - mean) * scale
@@ -29,7 +31,7 @@
 namespace dppo::runtime {
 
 inline constexpr char kMagic[8] = {'D', 'P', 'P', 'O', 'P', 'O', 'L', '\0'};
-inline constexpr uint32_t kVersion = 1;
+inline constexpr uint32_t kVersion = 2;
 inline constexpr uint32_t kMaxWidth = 1u << 16;
 inline constexpr uint64_t kMaxParameters = 1ull << 28;
 
@@ -90,7 +92,9 @@ class Policy {
       w = bias + n;
       std::swap(x, out);
     }
-    std::memcpy(action, x, sizeof(float) * num_actions());
+    for (uint32_t i = 0; i < num_actions(); ++i) {
+      action[i] = action_limit_ > 0 ? action_limit_ * std::tanh(x[i]) : x[i];
+    }
   }
 
  private:
@@ -101,14 +105,22 @@ class Policy {
     }
     r.offset = sizeof kMagic;
     const uint32_t version = r.u32();
-    if (version != kVersion) {
+    if (version < 1 || version > kVersion) {
       throw std::runtime_error("unsupported runtime policy version " + std::to_string(version) +
-                               " (this runtime reads version " + std::to_string(kVersion) + ")");
+                               " (this runtime reads versions 1 to " + std::to_string(kVersion) +
+                               ")");
     }
     const uint32_t num_obs = r.u32(), num_actions = r.u32();
     beta_column_ = r.u32();
-    const uint32_t activation = r.u32(), layers = r.u32();
+    const uint32_t activation = r.u32();
     if (activation > 2) throw std::runtime_error("unknown activation code");
+    if (version >= 2) {
+      action_limit_ = r.f32();
+      if (!(action_limit_ >= 0 && action_limit_ <= 1e8f)) {
+        throw std::runtime_error("action limit is negative, not finite or beyond 1e8");
+      }
+    }
+    const uint32_t layers = r.u32();
     activation_ = static_cast<Activation>(activation);
     if (layers < 1 || layers > 64) throw std::runtime_error("layer count out of range");
     uint64_t parameters = 0;
@@ -155,6 +167,12 @@ class Policy {
       offset += 4;
       return v;
     }
+    float f32() {
+      const uint32_t bits = u32();
+      float v;
+      std::memcpy(&v, &bits, 4);
+      return v;
+    }
     std::vector<float> floats(size_t n) {
       std::vector<float> v(n);
       std::memcpy(v.data(), bytes.data() + offset, 4 * n);  // size checked by the caller
@@ -191,6 +209,7 @@ class Policy {
   std::vector<uint32_t> widths_;
   uint32_t beta_column_ = 0;
   Activation activation_ = Activation::kElu;
+  float action_limit_ = 0;  // > 0: actions squashed to [-limit, limit]
   // Values a trained policy never holds (non-finite, or beyond +-1e8, which would overflow
   // activations to inf) mean a damaged or forged file.
   static void require_bounded(const std::vector<float>& values, const char* what) {

@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# Experiment A of the paper: the algorithms and the Table I ablations on the quadruped, with one
+# sample budget (the configs share envs x steps; ITERATIONS sets the count), kept in results/ so
+# that runs continue on another machine:
+#   experiments/algorithm_comparison.sh train  TERRAIN [METHOD...]  train (or continue) each
+#       METHOD x seed in SEEDS to ITERATIONS, keep it in results/ after every run; done runs are
+#       skipped
+#   experiments/algorithm_comparison.sh eval   TERRAIN [METHOD...]  evaluate every numbered
+#       checkpoint and the last at the neutral beta (deterministic actions, the original reward)
+#   experiments/algorithm_comparison.sh save   TERRAIN [METHOD...]  keep runs stopped midway
+#   experiments/algorithm_comparison.sh table  TERRAIN              the comparison table
+# TERRAIN: flat | rough (configs/TERRAIN/METHOD.toml). METHOD defaults to dppo ppo dsac.
+# Environment: SEEDS (default "1 2 3"), ITERATIONS (default 300), EPISODES (default 100),
+# DPPO (the binary, default build/dppo).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+action="${1:?usage: experiments/algorithm_comparison.sh train|eval|table TERRAIN [METHOD...]}"
+terrain="${2:?terrain: flat | rough}"
+shift 2
+methods=("$@")
+[ ${#methods[@]} -gt 0 ] || methods=(dppo ppo dsac)
+seeds="${SEEDS:-1 2 3}"
+iterations="${ITERATIONS:-300}"
+episodes="${EPISODES:-100}"
+dppo="${DPPO:-build/dppo}"
+runs="runs/experiments/comparison/$terrain"
+kept="results/comparison/$terrain"
+
+iteration_of() {  # the last iteration in a run's metrics (0 if none)
+  python3 -c 'import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
+print(int(rows[-1]["iteration"]) if rows else 0)' "$1" 2>/dev/null || echo 0
+}
+
+restore() {  # a run directory that is gone (a new machine) continues from results/
+  local run="$1" keep="$2"
+  [ -f "$run/latest.pt" ] || [ ! -f "$keep/latest.pt" ] || {
+    mkdir -p "$run"
+    cp "$keep/latest.pt" "$keep/config.toml" "$keep/metrics.jsonl" "$run/"
+    echo "restored $run from $keep"
+  }
+}
+
+save() {  # latest checkpoint, config and every 10th metrics row (by iteration number)
+  local run="$1" keep="$2"
+  mkdir -p "$keep"
+  cp "$run/latest.pt" "$keep/latest.pt.tmp" && mv "$keep/latest.pt.tmp" "$keep/latest.pt"
+  cp "$run/config.toml" "$keep/config.toml"
+  python3 -c 'import json, sys
+for line in open(sys.argv[1]):
+    r = json.loads(line) if line.strip() else None
+    if r and (int(r["iteration"]) % 10 == 0 or int(r["iteration"]) == int(sys.argv[2])):
+        print(line, end="")' "$run/metrics.jsonl" "$iterations" > "$keep/metrics.jsonl"
+}
+
+train_one() {
+  local method="$1" seed="$2"
+  local run="$runs/$method/seed$seed" keep="$kept/$method/seed$seed"
+  restore "$run" "$keep"
+  if [ -f "$run/latest.pt" ]; then
+    [ "$(iteration_of "$run/metrics.jsonl")" -ge "$iterations" ] && { echo "done: $run"; return; }
+    $dppo train --resume --out "$run" --set "runner.iterations=$iterations"
+  else
+    $dppo train --config "configs/$terrain/$method.toml" --set "seed=$seed" \
+      --set "runner.iterations=$iterations" --out "$run"
+  fi
+  save "$run" "$keep"
+}
+
+eval_one() {  # learning curve of the evaluation return: every numbered checkpoint, and the last
+  local method="$1" seed="$2"
+  local run="$runs/$method/seed$seed" keep="$kept/$method/seed$seed"
+  restore "$run" "$keep"
+  mkdir -p "$keep/eval"
+  for checkpoint in "$run"/checkpoint_*.pt "$run/latest.pt"; do
+    [ -f "$checkpoint" ] || continue
+    local it="${checkpoint##*_}"
+    it="${it%.pt}"
+    [ "$checkpoint" = "$run/latest.pt" ] && it="$(iteration_of "$run/metrics.jsonl")"
+    local json="$keep/eval/it$it.json"
+    [ -f "$json" ] || $dppo eval --checkpoint "$checkpoint" --episodes "$episodes" \
+      --betas="$(python3 experiments/neutral_beta.py "$run/config.toml")" --out "$json" > /dev/null
+  done
+}
+
+case "$action" in
+  train | eval)
+    for seed in $seeds; do
+      for method in "${methods[@]}"; do "${action}_one" "$method" "$seed"; done
+    done
+    ;;
+  save)
+    for seed in $seeds; do
+      for method in "${methods[@]}"; do
+        if [ -f "$runs/$method/seed$seed/latest.pt" ]; then
+          save "$runs/$method/seed$seed" "$kept/$method/seed$seed"
+        fi
+      done
+    done
+    ;;
+  table) /usr/bin/python3 experiments/comparison_table.py "$kept" ;;
+  *) echo "unknown action '$action' (train, eval, save, table)" >&2; exit 2 ;;
+esac
