@@ -7,7 +7,9 @@
 
 #include <thread>
 
+#include "dppo/algo/make_algorithm.h"
 #include "dppo/algo/ppo.h"
+#include "dppo/algo/sac.h"
 #include "dppo/algo/value_losses.h"
 #include "dppo/config/train_config.h"
 #include "dppo/util/openblas.h"
@@ -84,6 +86,30 @@ void BM_EnergyPairwise(benchmark::State& state) {
   }
 }
 
+// One SAC / DSAC gradient step (critics, actor, temperature, Polyak) on a replay batch of 4096
+// transitions: the unit of the off-policy update (configs/*/dsac.toml take 24 per iteration).
+void BM_SacGradientStep(benchmark::State& state, const std::string& algorithm) {
+  TrainConfig config =
+      legged_gym_config(algorithm == "sac" ? "expected" : "quantile", "quantile_huber");
+  config.algorithm = kAlgorithmNames.parse(algorithm);
+  config.critic.num_quantiles = 100;  // as dppo's quadruped configs
+  config.sac.replay_size = 8192;
+  EnvSpec spec;
+  spec.num_obs = kObs, spec.num_actions = kActions, spec.beta_column = kObs - 1;
+  Sac sac(ActorCritic(policy_shape(config, spec), config.policy), config.sac, config.critic,
+          config.risk.metric, 1, 1);
+  sac.replay().add({torch::randn({8192, kObs}), torch::rand({8192, kActions}) * 2 - 1,
+                    torch::randn({8192}), torch::zeros({8192}), torch::randn({8192, kObs})});
+  auto generator = at::make_generator<at::CPUGeneratorImpl>(1);
+  for (auto _ : state) sac.gradient_step(sac.replay().sample(4096, generator));
+}
+
+void BM_QuantileHuber(benchmark::State& state) {
+  const auto pred = torch::randn({4096, state.range(0)}, torch::requires_grad());
+  const auto target = torch::randn({4096, state.range(0)});
+  for (auto _ : state) quantile_huber_loss(pred, target, 1.0).backward();
+}
+
 void BM_Gemm(benchmark::State& state) {
   const int64_t n = state.range(0);
   const auto a = torch::randn({n, n}), b = torch::randn({n, n});
@@ -96,6 +122,9 @@ BENCHMARK(BM_Gemm)->Arg(1024)->Arg(2048)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ComputeTargets, expected, "expected")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ComputeTargets, quantile, "quantile")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EnergyClosedForm)->Arg(2048)->Arg(24576)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SacGradientStep, sac, "sac")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SacGradientStep, dsac, "dsac")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_QuantileHuber)->Arg(1)->Arg(100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EnergyPairwise)->Arg(2048)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Update, ppo, "expected", "energy")->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_Update, dppo_energy, "quantile", "energy")

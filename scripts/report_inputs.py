@@ -59,6 +59,16 @@ def group_of(name):
     return SEED_SUFFIX.sub("", name)
 
 
+def run_name(path):
+    """A run directory's name; one named only by its seed (comparison/flat/dppo/seed1) takes its
+    parent's name in front (dppo_seed1)."""
+    path = os.path.normpath(path)
+    name = os.path.basename(path)
+    if not group_of(name):
+        name = os.path.basename(os.path.dirname(path)) + "_" + name
+    return name
+
+
 def table_kind(rows):
     if not isinstance(rows, list) or not rows or not isinstance(rows[0], dict):
         return None
@@ -78,7 +88,7 @@ def discover(paths):
         if os.path.isdir(path):
             metrics = os.path.join(path, "metrics.jsonl")
             if os.path.exists(metrics):
-                runs.append(Run(os.path.basename(os.path.normpath(path)), metrics))
+                runs.append(Run(run_name(path), metrics))
             if depth < 2:
                 for entry in sorted(os.listdir(path)):
                     if entry != "metrics.jsonl":
