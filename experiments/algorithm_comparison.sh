@@ -10,8 +10,10 @@
 #   experiments/algorithm_comparison.sh save   TERRAIN [METHOD...]  keep runs stopped midway
 #   experiments/algorithm_comparison.sh table  TERRAIN              the comparison table
 # TERRAIN: flat | rough (configs/TERRAIN/METHOD.toml). METHOD defaults to dppo ppo dsac.
-# Environment: SEEDS (default "1 2 3"), ITERATIONS (default 300), EPISODES (default 100),
-# DPPO (the binary, default build/dppo).
+# Environment: SEEDS (default "1 2 3"), ITERATIONS (default 150: the budget of README's
+# "Experiment A"), EPISODES (default 100), JOBS (runs at a time, default 2, each with
+# 2 / JOBS threads; a run's output goes to its run directory's train.log), DPPO (the binary,
+# default build/dppo).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 action="${1:?usage: experiments/algorithm_comparison.sh train|eval|table TERRAIN [METHOD...]}"
@@ -20,11 +22,13 @@ shift 2
 methods=("$@")
 [ ${#methods[@]} -gt 0 ] || methods=(dppo ppo dsac)
 seeds="${SEEDS:-1 2 3}"
-iterations="${ITERATIONS:-300}"
+iterations="${ITERATIONS:-150}"
 episodes="${EPISODES:-100}"
+jobs="${JOBS:-2}"
+threads=$((2 / jobs > 0 ? 2 / jobs : 1))
 dppo="${DPPO:-build/dppo}"
-runs="runs/experiments/comparison/$terrain"
-kept="results/comparison/$terrain"
+runs="runs/experiments/algorithm_comparison/$terrain"
+kept="results/algorithm_comparison/$terrain"
 
 iteration_of() {  # the last iteration in a run's metrics (0 if none)
   python3 -c 'import json, sys
@@ -59,10 +63,12 @@ train_one() {
   restore "$run" "$keep"
   if [ -f "$run/latest.pt" ]; then
     [ "$(iteration_of "$run/metrics.jsonl")" -ge "$iterations" ] && { echo "done: $run"; return; }
-    $dppo train --resume --out "$run" --set "runner.iterations=$iterations"
+    $dppo train --resume --out "$run" --set "runner.iterations=$iterations" \
+      --set "env.num_threads=$threads" --set "runner.torch_threads=$threads"
   else
     $dppo train --config "configs/$terrain/$method.toml" --set "seed=$seed" \
-      --set "runner.iterations=$iterations" --out "$run"
+      --set "runner.iterations=$iterations" --set "env.num_threads=$threads" \
+      --set "runner.torch_threads=$threads" --out "$run"
   fi
   save "$run" "$keep"
 }
@@ -83,12 +89,28 @@ eval_one() {  # learning curve of the evaluation return: every numbered checkpoi
   done
 }
 
-case "$action" in
-  train | eval)
-    for seed in $seeds; do
-      for method in "${methods[@]}"; do "${action}_one" "$method" "$seed"; done
+# every method x seed, JOBS at a time (training) or one at a time (evaluation); fails if one does
+each_run() {
+  local command="$1" parallel="$2" failed=0
+  for seed in $seeds; do
+    for method in "${methods[@]}"; do
+      if [ "$parallel" -le 1 ]; then
+        "$command" "$method" "$seed"
+        continue
+      fi
+      while [ "$(jobs -rp | wc -l)" -ge "$parallel" ]; do wait -n || failed=1; done
+      mkdir -p "$runs/$method/seed$seed"
+      "$command" "$method" "$seed" > "$runs/$method/seed$seed/train.log" 2>&1 &
+      echo "started $method seed $seed (log: $runs/$method/seed$seed/train.log)"
     done
-    ;;
+  done
+  while [ "$(jobs -rp | wc -l)" -gt 0 ]; do wait -n || failed=1; done
+  return "$failed"
+}
+
+case "$action" in
+  train) each_run train_one "$jobs" ;;
+  eval) each_run eval_one 1 ;;
   save)
     for seed in $seeds; do
       for method in "${methods[@]}"; do

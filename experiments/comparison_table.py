@@ -1,12 +1,12 @@
-"""Experiment A's table and learning curves from results/comparison/TERRAIN (written by
+"""Experiment A's table and figure from results/algorithm_comparison/TERRAIN (written by
 experiments/algorithm_comparison.sh): for each method, the evaluation of the last checkpoint of
-each seed (deterministic actions at the neutral beta, the original reward) as mean, standard
-deviation and range over seeds, and the evaluation return against samples.
-    python3 experiments/comparison_table.py results/comparison/flat
+each seed (deterministic actions at the neutral beta, the original reward) as the mean over
+seeds with its 95% confidence interval (Student t) and the range, and the evaluation return of
+every checkpoint against samples and against training time (mean and 95% band over seeds).
+    python3 experiments/comparison_table.py results/algorithm_comparison/flat
 Writes table.md, table.json and curves.png into that directory and prints the table."""
 import json
 import pathlib
-import statistics
 import sys
 
 import matplotlib
@@ -14,52 +14,45 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent / "scripts"))
+from report_inputs import mean_and_band  # noqa: E402
+
 COLUMNS = [("mean_return", "return"), ("lin_vel_error", "lin. vel. error (m/s)"),
            ("fall_rate", "falls")]
 
 
-def evaluations(seed_dir):
-    """{iteration: row at the neutral beta} of one seed's eval/itN.json files."""
-    out = {}
+def seed_results(seed_dir):
+    """[(iteration, samples, training seconds, eval row)] of one seed, by iteration."""
+    rows = {int(r["iteration"]): r for r in map(json.loads, (seed_dir / "metrics.jsonl")
+                                                .read_text().splitlines()) if r}
+    out = []
     for path in (seed_dir / "eval").glob("it*.json"):
-        rows = json.loads(path.read_text())
-        if rows:
-            out[int(path.stem[2:])] = rows[0]
-    return out
+        iteration, table = int(path.stem[2:]), json.loads(path.read_text())
+        if table and iteration in rows:
+            row = rows[iteration]
+            out.append((iteration, row["total_steps"], row["elapsed_s"], table[0]))
+    return sorted(out, key=lambda r: r[0])
 
 
-def samples_per_iteration(seed_dir):
-    rows = [json.loads(l) for l in (seed_dir / "metrics.jsonl").read_text().splitlines() if l]
-    last = rows[-1]
-    return last["total_steps"] / last["iteration"], last
-
-
-def spread(values):
-    if not values:
-        return {}
-    return {"mean": statistics.fmean(values), "std": statistics.stdev(values) if len(values) > 1
-            else 0.0, "min": min(values), "max": max(values), "n": len(values)}
+def summary(values):
+    mean, band = mean_and_band(values)
+    return {"mean": mean, "ci95": band, "min": min(values), "max": max(values), "n": len(values)}
 
 
 def summarise(root):
     table, curves = {}, {}
     for method_dir in sorted(p for p in root.iterdir() if p.is_dir()):
-        finals, hours, budget = {c: [] for c, _ in COLUMNS}, [], None
-        for seed_dir in sorted(method_dir.glob("seed*")):
-            evals = evaluations(seed_dir)
-            if not evals or not (seed_dir / "metrics.jsonl").exists():
-                continue
-            per_iteration, last = samples_per_iteration(seed_dir)
-            final = evals[max(evals)]
-            for column, _ in COLUMNS:
-                finals[column].append(final[column])
-            hours.append(last["elapsed_s"] / 3600)
-            budget = max(evals) * per_iteration
-            curves.setdefault(method_dir.name, []).append(
-                sorted((it * per_iteration, row["mean_return"]) for it, row in evals.items()))
-        if hours:
-            table[method_dir.name] = {"samples": budget, "training_hours": spread(hours),
-                                      **{c: spread(v) for c, v in finals.items()}}
+        seeds = [seed_results(d) for d in sorted(method_dir.glob("seed*"))
+                 if (d / "metrics.jsonl").exists() and (d / "eval").is_dir()]
+        seeds = [s for s in seeds if s]
+        if not seeds:
+            continue
+        finals = [s[-1] for s in seeds]
+        table[method_dir.name] = {
+            "iterations": [f[0] for f in finals], "samples": [f[1] for f in finals],
+            "training_hours": summary([f[2] / 3600 for f in finals]),
+            **{c: summary([f[3][c] for f in finals]) for c, _ in COLUMNS}}
+        curves[method_dir.name] = seeds
     return table, curves
 
 
@@ -67,24 +60,44 @@ def markdown(table):
     head = "| method | seeds | samples | " + " | ".join(name for _, name in COLUMNS) + " |"
     lines = [head, "|" + " --- |" * (3 + len(COLUMNS))]
     for method, row in table.items():
-        cells = [f"{row[c]['mean']:.3f} ± {row[c]['std']:.3f} [{row[c]['min']:.3f}, "
+        cells = [f"{row[c]['mean']:.3f} ± {row[c]['ci95']:.3f} [{row[c]['min']:.3f}, "
                  f"{row[c]['max']:.3f}]" for c, _ in COLUMNS]
-        lines.append(f"| {method} | {row['mean_return']['n']} | {row['samples']:.3g} | " +
+        samples = "/".join(sorted({f"{s:.3g}" for s in row["samples"]}))
+        lines.append(f"| {method} | {row['mean_return']['n']} | {samples} | " +
                      " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"
+    note = ("\nmean ± 95% confidence half-width over seeds [min, max]; the last checkpoint of "
+            "each seed, deterministic, neutral beta, original reward\n")
+    return "\n".join(lines) + "\n" + note
+
+
+def band_plot(ax, seeds, x_of, color, label):
+    """Mean and 95% band over seeds at the checkpoints all seeds have."""
+    common = sorted(set.intersection(*({r[0] for r in s} for s in seeds)))
+    xs, means, lows, highs = [], [], [], []
+    for it in common:
+        at = [next(r for r in s if r[0] == it) for s in seeds]
+        mean, band = mean_and_band([r[3]["mean_return"] for r in at])
+        xs.append(sum(x_of(r) for r in at) / len(at))
+        means.append(mean)
+        lows.append(mean - band)
+        highs.append(mean + band)
+    ax.plot(xs, means, marker="o", ms=3, color=color, label=f"{label} ({len(seeds)})")
+    if len(seeds) > 1:
+        ax.fill_between(xs, lows, highs, color=color, alpha=0.2)
 
 
 def plot(curves, path):
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for method, seeds in curves.items():
-        for i, curve in enumerate(seeds):
-            x, y = zip(*curve)
-            ax.plot(x, y, marker="o", ms=3, color=f"C{list(curves).index(method)}",
-                    label=method if i == 0 else None, alpha=0.8)
-    ax.set_xlabel("samples")
-    ax.set_ylabel("evaluation return (neutral beta)")
-    ax.set_title("Experiment A: algorithms at one sample budget (one line per seed)")
-    ax.legend()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for i, (method, seeds) in enumerate(curves.items()):
+        band_plot(axes[0], seeds, lambda r: r[1], f"C{i}", method)
+        band_plot(axes[1], seeds, lambda r: r[2] / 3600, f"C{i}", method)
+    axes[0].set_xlabel("samples")
+    axes[1].set_xlabel("training time (h, this machine)")
+    for ax in axes:
+        ax.set_ylabel("evaluation return (neutral beta)")
+        ax.grid(alpha=0.3)
+        ax.legend()
+    fig.suptitle("Experiment A: one sample budget; mean and 95% band over seeds (n)")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
 

@@ -4,7 +4,7 @@
 #   results/report/rough/         the rough-terrain quadruped runs, one group per method, and their
 #                                 tables once evaluated
 #   results/report/comparison_flat/  experiment A's training curves, and beside its runs
-#                                 results/comparison/flat/{table.md,curves.png} (the evaluations)
+#                                 results/algorithm_comparison/flat/{table.md,curves.png} (the evaluations)
 #   experiments/report.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,9 +22,9 @@ report results/report/risky_bridge "dppo: risky_bridge (DPPO-Wang, 10 seeds)" \
   results/risky_bridge_seeds results/calibration/risky_bridge_wang.json
 report results/report/rough "dppo: the quadruped on rough terrain" results/locomotion_rough
 report results/report/comparison_flat "dppo: experiment A on flat ground (one budget)" \
-  results/comparison/flat
+  results/algorithm_comparison/flat
 for terrain in flat rough; do
-  if [ -d "results/comparison/$terrain" ]; then
-    /usr/bin/python3 experiments/comparison_table.py "results/comparison/$terrain" > /dev/null
+  if [ -d "results/algorithm_comparison/$terrain" ]; then
+    /usr/bin/python3 experiments/comparison_table.py "results/algorithm_comparison/$terrain" > /dev/null
   fi
 done
