@@ -97,7 +97,7 @@ void BM_SacGradientStep(benchmark::State& state, const std::string& algorithm) {
   EnvSpec spec;
   spec.num_obs = kObs, spec.num_actions = kActions, spec.beta_column = kObs - 1;
   Sac sac(ActorCritic(policy_shape(config, spec), config.policy), config.sac, config.critic,
-          config.risk.metric, 1, 1);
+          config.risk.metric, 1);
   sac.replay().add({torch::randn({8192, kObs}), torch::rand({8192, kActions}) * 2 - 1,
                     torch::randn({8192}), torch::zeros({8192}), torch::randn({8192, kObs})});
   auto generator = at::make_generator<at::CPUGeneratorImpl>(1);

@@ -18,8 +18,7 @@ std::unique_ptr<Algorithm> make_algorithm(const TrainConfig& config, const EnvSp
     return std::make_unique<Ppo>(policy, config.ppo, config.critic, config.risk.metric, num_envs,
                                  config.runner.steps_per_env, config.seed);
   }
-  return std::make_unique<Sac>(policy, config.sac, config.critic, config.risk.metric, num_envs,
-                               config.seed);
+  return std::make_unique<Sac>(policy, config.sac, config.critic, config.risk.metric, config.seed);
 }
 
 }  // namespace dppo

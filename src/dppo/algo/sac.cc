@@ -63,7 +63,7 @@ SquashedSample sample_squashed(const torch::Tensor& mean, const torch::Tensor& l
 }
 
 Sac::Sac(ActorCritic policy, const SacConfig& sac, const CriticConfig& critic, RiskMetric metric,
-         int64_t num_envs, uint64_t seed)
+         uint64_t seed)
     : policy_(std::move(policy)),
       sac_(sac),
       critic_(critic),
@@ -86,7 +86,6 @@ Sac::Sac(ActorCritic policy, const SacConfig& sac, const CriticConfig& critic, R
   if (!policy_->shape().squashed()) throw std::invalid_argument("Sac needs a squashed policy");
   freeze(target1_);
   freeze(target2_);
-  (void)num_envs;  // the replay buffer takes any number of envs per step
 }
 
 std::string Sac::summary() const {
@@ -239,9 +238,13 @@ UpdateStats Sac::update(const torch::Tensor& raw_obs) {
       totals[i].second += stats[i].second / sac_.gradient_steps;
     }
   }
-  for (const auto& item : policy_->named_parameters()) {
-    if (!torch::isfinite(item.value()).all().item().toBool()) {
-      throw NumericalError("parameter " + item.key() + " is not finite after the update");
+  for (const auto& [name, parameters] :
+       {std::pair{"", policy_->named_parameters()}, {"critic2.", critic2_->named_parameters()}}) {
+    for (const auto& item : parameters) {
+      if (!torch::isfinite(item.value()).all().item().toBool()) {
+        throw NumericalError(std::string("parameter ") + name + item.key() +
+                             " is not finite after the update");
+      }
     }
   }
   totals.emplace_back("alpha", alpha());

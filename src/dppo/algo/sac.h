@@ -32,8 +32,9 @@ class Sac final : public Algorithm {
  public:
   // policy: a squashed policy (shape.action_limit > 0) whose critic has 1 (SAC) or N (DSAC)
   // outputs; critic supplies the quantile Huber kappa; metric is DSAC's risk metric.
+  // (the replay buffer takes any number of envs per step)
   Sac(ActorCritic policy, const SacConfig& sac, const CriticConfig& critic, RiskMetric metric,
-      int64_t num_envs, uint64_t seed);
+      uint64_t seed);
 
   torch::Tensor act(const torch::Tensor& raw_obs) override;
   void process_env_step(const EnvStep& step) override;
