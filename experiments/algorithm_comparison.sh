@@ -50,11 +50,7 @@ save() {  # latest checkpoint, config and every 10th metrics row (by iteration n
   mkdir -p "$keep"
   cp "$run/latest.pt" "$keep/latest.pt.tmp" && mv "$keep/latest.pt.tmp" "$keep/latest.pt"
   cp "$run/config.toml" "$keep/config.toml"
-  python3 -c 'import json, sys
-for line in open(sys.argv[1]):
-    r = json.loads(line) if line.strip() else None
-    if r and (int(r["iteration"]) % 10 == 0 or int(r["iteration"]) == int(sys.argv[2])):
-        print(line, end="")' "$run/metrics.jsonl" "$iterations" > "$keep/metrics.jsonl"
+  python3 experiments/trim_metrics.py "$run/metrics.jsonl" > "$keep/metrics.jsonl"
 }
 
 train_one() {

@@ -51,11 +51,7 @@ case "$action" in
     mkdir -p "$kept"
     cp "$run/latest.pt" "$kept/latest.pt.tmp" && mv "$kept/latest.pt.tmp" "$kept/latest.pt"
     cp "$run/config.toml" "$kept/config.toml"
-    # every 10th iteration (by number: a restored run's log is already trimmed)
-    python3 -c 'import json, sys
-for line in open(sys.argv[1]):
-    if line.strip() and int(json.loads(line)["iteration"]) % 10 == 0: print(line, end="")' \
-      "$run/metrics.jsonl" > "$kept/metrics.jsonl"
+    python3 experiments/trim_metrics.py "$run/metrics.jsonl" > "$kept/metrics.jsonl"
     du -h "$kept/latest.pt"
     ;;
   eval)

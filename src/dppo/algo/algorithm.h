@@ -29,6 +29,10 @@ struct NumericalError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Throws NumericalError naming the first parameter of `module` (key prefixed by `prefix`) that
+// holds a non-finite value.
+void require_finite_parameters(const torch::nn::Module& module, const std::string& prefix = "");
+
 // Named scalars of one update, logged in this order.
 using UpdateStats = std::vector<std::pair<std::string, double>>;
 double stat(const UpdateStats& stats, const std::string& name);  // NaN where absent

@@ -183,14 +183,6 @@ void require_finite(double value, const char* term, int epoch, int minibatch) {
                        "); the step was not applied");
 }
 
-void require_finite_parameters(const ActorCritic& policy) {
-  for (const auto& item : policy->named_parameters()) {
-    if (!torch::isfinite(item.value()).all().item().toBool()) {
-      throw NumericalError("parameter " + item.key() + " is not finite after the update");
-    }
-  }
-}
-
 }  // namespace
 
 UpdateStats Ppo::optimize(const Rollout& r, torch::Generator& generator) {
@@ -244,7 +236,7 @@ UpdateStats Ppo::optimize(const Rollout& r, torch::Generator& generator) {
       ++updates;
     }
   }
-  require_finite_parameters(policy_);
+  require_finite_parameters(*policy_);
   const double n = std::max(updates, 1);
   return {{"surrogate_loss", surrogate_sum / n}, {"value_loss", value_sum / n},
           {"entropy", entropy_sum / n},          {"kl", kl_sum / n},

@@ -238,15 +238,8 @@ UpdateStats Sac::update(const torch::Tensor& raw_obs) {
       totals[i].second += stats[i].second / sac_.gradient_steps;
     }
   }
-  for (const auto& [name, parameters] :
-       {std::pair{"", policy_->named_parameters()}, {"critic2.", critic2_->named_parameters()}}) {
-    for (const auto& item : parameters) {
-      if (!torch::isfinite(item.value()).all().item().toBool()) {
-        throw NumericalError(std::string("parameter ") + name + item.key() +
-                             " is not finite after the update");
-      }
-    }
-  }
+  require_finite_parameters(*policy_);
+  require_finite_parameters(*critic2_, "critic2.");
   totals.emplace_back("alpha", alpha());
   totals.emplace_back("replay_size", static_cast<double>(replay_.size()));
   totals.emplace_back("gradient_steps", learning ? sac_.gradient_steps : 0);
