@@ -7,8 +7,11 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
+#include <sstream>
 
 #include "dppo/algo/ppo.h"
+#include "dppo/config/config_file.h"
 #include "dppo/util/files.h"
 
 namespace dppo {
@@ -133,6 +136,92 @@ TEST(Checkpoint, SpecialFilesAreRefusedBeforeOpening) {
   ASSERT_EQ(mkfifo((dir / "fifo.pt").c_str(), 0600), 0);
   EXPECT_NE(load_error(dir / "fifo.pt").find("not a regular file"), std::string::npos);
   EXPECT_NE(load_error("/dev/zero").find("not a regular file"), std::string::npos);
+}
+
+// A sealed checkpoint with the entries save_checkpoint writes for load_policy, except those in
+// `replaced`, which `replace` writes instead: content a seal vouches for but that does not fit.
+void write_sealed(const std::filesystem::path& path, const std::set<std::string>& replaced,
+                  const std::function<void(torch::serialize::OutputArchive&)>& replace) {
+  TrainConfig config;
+  config.critic.num_quantiles = 4;
+  config.policy.actor_hidden = config.policy.critic_hidden = {8};
+  ActorCritic policy(PolicyShape{3, 2, 2, config.critic.outputs()}, config.policy);
+  torch::serialize::OutputArchive archive, policy_archive;
+  policy->save(policy_archive);
+  const auto put = [&](const std::string& key, auto&& value) {
+    if (!replaced.count(key)) archive.write(key, value);
+  };
+  put("format_version", torch::tensor(int64_t{1}));
+  put("config", c10::IValue(to_toml(config)));
+  put("shape", torch::tensor({3, 2, 2, config.critic.outputs()}, torch::kLong));
+  put("action_limit", torch::tensor(0.0, torch::kFloat64));
+  put("policy", policy_archive);
+  put("iteration", torch::tensor(int64_t{5}));
+  put("total_steps", torch::tensor(int64_t{100}));
+  put("elapsed_seconds", torch::tensor(1.0, torch::kFloat64));
+  put("env_state", torch::tensor(at::ArrayRef<int64_t>({1, 2}), torch::kLong).clone());
+  replace(archive);
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  write_file_atomically(path, seal(bytes.str()));
+}
+
+TEST(Checkpoint, SealedContentThatDoesNotFitIsRejectedNamingTheEntry) {
+  const auto dir = temp_dir("content");
+  const auto file = dir / "c.pt";
+  write_sealed(file, {}, [](auto&) {});
+  ASSERT_EQ(load_policy(file).state.iteration, 5) << "the unchanged content loads";
+  // LibTorch would adopt a parameter of another shape, or NaN, without a word
+  TrainConfig wide;
+  wide.critic.num_quantiles = 4;
+  wide.policy.actor_hidden = wide.policy.critic_hidden = {16};
+  ActorCritic other(PolicyShape{3, 2, 2, wide.critic.outputs()}, wide.policy);
+  write_sealed(file, {"policy"}, [&](auto& archive) {
+    torch::serialize::OutputArchive policy_archive;
+    other->save(policy_archive);
+    archive.write("policy", policy_archive);
+  });
+  EXPECT_NE(load_error(file).find("c.pt: checkpoint content does not fit: policy."),
+            std::string::npos)
+      << load_error(file);
+  EXPECT_NE(load_error(file).find("the config makes it [8, 3]"), std::string::npos);
+  write_sealed(file, {"shape"}, [](auto& a) { a.write("shape", torch::tensor({3, 2})); });
+  EXPECT_NE(load_error(file).find("'shape' is not 4 integers"), std::string::npos);
+  write_sealed(file, {"iteration"}, [](auto&) {});
+  EXPECT_NE(load_error(file).find("c.pt: unreadable checkpoint content"), std::string::npos)
+      << load_error(file);
+}
+
+// Every entry replaced by a value of the wrong kind: a clear error naming the file (or a load,
+// where the value still makes sense), never a crash or a LibTorch backtrace.
+TEST(Checkpoint, EveryEntryOfTheWrongKindGivesAClearError) {
+  const auto dir = temp_dir("kinds");
+  const auto file = dir / "c.pt";
+  const std::vector<std::string> keys = {"format_version", "config",          "shape",
+                                         "action_limit",   "policy",          "iteration",
+                                         "total_steps",    "elapsed_seconds", "env_state"};
+  const std::vector<std::function<void(torch::serialize::OutputArchive&, const std::string&)>>
+      wrong = {
+          [](auto& a, const auto& k) {
+            a.write(k, torch::full({2, 3}, NAN));
+          },
+          [](auto& a, const auto& k) { a.write(k, torch::tensor(int64_t{-7})); },
+          [](auto& a, const auto& k) { a.write(k, torch::empty({0})); },
+          [](auto& a, const auto& k) { a.write(k, c10::IValue(std::string("text"))); },
+          [](auto& a, const auto& k) {
+            torch::serialize::OutputArchive empty;
+            a.write(k, empty);
+          },
+      };
+  for (const auto& key : keys) {
+    for (size_t w = 0; w < wrong.size(); ++w) {
+      write_sealed(file, {key}, [&](auto& a) { wrong[w](a, key); });
+      const std::string error = load_error(file);
+      if (error.empty()) continue;  // e.g. an env_state it can read
+      EXPECT_NE(error.find("c.pt"), std::string::npos) << key << " / " << w << ": " << error;
+      EXPECT_EQ(error.find("Exception raised from"), std::string::npos) << error;
+    }
+  }
 }
 
 }  // namespace

@@ -144,6 +144,38 @@ TEST(Cli, AKillBetweenTheMetricsRowAndTheCheckpointLeavesAConsistentRun) {
   EXPECT_EQ(logged_iterations(dir / "metrics.jsonl"), (std::vector<int>{1, 2, 3, 4, 5}));
 }
 
+// A disk that fills mid-run, as a file-size limit makes it (SIGXFSZ ignored, so writes fail
+// with EFBIG as they fail with ENOSPC on a full disk): the trainer stops naming the file, the
+// last checkpoint stays good, and a resume on a disk with room continues the run consistently.
+TEST(Cli, AFullDiskStopsTheRunNamingTheFileAndKeepsTheLastCheckpoint) {
+  const auto dir = fresh_dir("full_disk");
+  auto r = run("train " + kTiny + "--set runner.iterations=2 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto before = read(dir / "latest.pt");
+  const auto limit_kb = before.size() / 1024 / 2;  // room for the logs, not for a checkpoint
+  ASSERT_GT(limit_kb * 1024, fs::file_size(dir / "config.toml"));
+  r = dppo::testing::run_shell("trap '' XFSZ; ulimit -f " + std::to_string(limit_kb) + "; " +
+                               DPPO_CLI + " train --resume --set runner.iterations=4 --out " +
+                               dir.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("File too large"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(dir.string()), std::string::npos) << r.output;
+  EXPECT_EQ(read(dir / "latest.pt"), before) << "the last good checkpoint is untouched";
+  r = run("train --resume --set runner.iterations=4 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(logged_iterations(dir / "metrics.jsonl"), (std::vector<int>{1, 2, 3, 4}));
+}
+
+TEST(Cli, ARunDirectoryThatCannotBeIsNamed) {
+  const auto file = fresh_dir("out_is_a_file");
+  std::ofstream(file) << "x";
+  for (const std::string& out : {file.string(), std::string("/proc/dppo_cannot_be_here")}) {
+    const auto r = run("train " + kTiny + "--set runner.iterations=1 --out " + out);
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find(out + ": cannot be the run directory"), std::string::npos) << r.output;
+  }
+}
+
 TEST(Cli, ANumericallyExplodingRunStopsNamingTheTermAndKeepsFiniteCheckpoints) {
   const auto dir = fresh_dir("explode");
   const auto r = run("train " + kTiny +

@@ -61,6 +61,21 @@ TEST(Config, InvalidTomlNamesFileAndLine) {
   EXPECT_NE(e.find("w.toml:2: invalid TOML"), std::string::npos) << e;
 }
 
+// toml++ 3.3 reaches undefined behaviour on these (found by fuzz/config_fuzz.cc; upstream #190
+// and #295): refused, naming the file and line, before toml++ sees them
+TEST(Config, NonAsciiTextIsRefusedBeforeTomlParsesIt) {
+  TrainConfig c;
+  for (const std::string text :
+       {"seed = 1\nki\xce\x89"
+        "d = 2\n",
+        "seed = 1\n\xcc\xaa", "s = \"\"\"\\\n\xc2\xa7\"\"\"\n", "seed = 1\n# \xce\xb2 range\n"}) {
+    const auto e = error_of([&] { apply_config_text(c, text, "u.toml"); });
+    EXPECT_NE(e.find("u.toml:2: a non-ASCII character"), std::string::npos) << e;
+  }
+  const auto e = error_of([&] { apply_override(c, "task=\xce\xb2"); });
+  EXPECT_NE(e.find("--set:1: a non-ASCII character"), std::string::npos) << e;
+}
+
 TEST(Config, MissingFileIsNamed) {
   TrainConfig c;
   const auto e = error_of([&] { apply_config_file(c, "/nonexistent/run.toml"); });

@@ -38,6 +38,7 @@ TEST(TensorBoard, TagsFollowRslRl) {
 }
 
 // (tag, step) -> value of every scalar the reader found; fails the test if it cannot read them
+// or finds an iteration's scalar twice
 std::map<std::pair<std::string, int64_t>, double> read_events(const fs::path& dir, int* files) {
   const auto r = testing::run_shell("/usr/bin/python3 " DPPO_SOURCE_DIR "/tests/read_tfevents.py " +
                                     dir.string() + " 2>/dev/null");
@@ -47,7 +48,10 @@ std::map<std::pair<std::string, int64_t>, double> read_events(const fs::path& di
   std::istringstream lines(r.output);
   for (std::string line; std::getline(lines, line);) {
     const Json e = Json::parse(line);
-    values[{e["tag"], e["step"]}] = e["value"];
+    const std::string tag = e["tag"];
+    const bool first = values.emplace(std::make_pair(tag, e["step"]), e["value"]).second;
+    // (time-indexed tags step in whole seconds: iterations shorter than that share a step)
+    EXPECT_TRUE(first || tag.ends_with("/time")) << tag << " at step " << e["step"] << " twice";
     names.insert(e["file"].get<std::string>());
   }
   *files = static_cast<int>(names.size());
@@ -63,12 +67,23 @@ TEST(TensorBoard, AnIndependentReaderReadsBackEveryScalarOfATrainingRun) {
       "--set policy.critic_hidden=[16] ";
   auto r = testing::run_cli("train " + tiny + "--set runner.iterations=3 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  fs::copy_file(dir / "latest.pt", dir.parent_path() / "dppo_tensorboard_it3.pt",
+                fs::copy_options::overwrite_existing);
+  r = testing::run_cli("train --resume --set runner.iterations=5 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // as a kill leaves a run: iterations 4 and 5 logged but not checkpointed, a torn last record
+  fs::copy_file(dir.parent_path() / "dppo_tensorboard_it3.pt", dir / "latest.pt",
+                fs::copy_options::overwrite_existing);
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().filename().string().rfind("events.out.tfevents.", 0) != 0) continue;
+    std::ofstream(entry.path(), std::ios::app | std::ios::binary) << "\x20\x00\x00";
+  }
   r = testing::run_cli("train --resume --set runner.iterations=5 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
 
   int files = 0;
   const auto events = read_events(dir, &files);
-  EXPECT_EQ(files, 2) << "a resumed run adds an event file";
+  EXPECT_EQ(files, 3) << "each session adds an event file";
   std::ifstream metrics(dir / "metrics.jsonl");
   int rows = 0, checked = 0;
   for (std::string line; std::getline(metrics, line); ++rows) {

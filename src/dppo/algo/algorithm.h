@@ -33,6 +33,17 @@ struct NumericalError : std::runtime_error {
 // holds a non-finite value.
 void require_finite_parameters(const torch::nn::Module& module, const std::string& prefix = "");
 
+// A checkpoint entry that LibTorch would adopt without a word but that does not fit the module.
+struct ContentError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Loads `module` from the sub-archive `key` of `archive` (written by the module's save()).
+// LibTorch takes a stored tensor of any shape in place of a parameter; this throws ContentError
+// naming the entry for a shape or dtype that differs from the module's, or a non-finite value.
+void load_module_checked(torch::serialize::InputArchive& archive, const std::string& key,
+                         torch::nn::Module& module);
+
 // Named scalars of one update, logged in this order.
 using UpdateStats = std::vector<std::pair<std::string, double>>;
 double stat(const UpdateStats& stats, const std::string& name);  // NaN where absent

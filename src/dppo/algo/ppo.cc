@@ -87,10 +87,9 @@ void Ppo::save(torch::serialize::OutputArchive& archive) const {
 }
 
 void Ppo::load(torch::serialize::InputArchive& archive) {
-  torch::serialize::InputArchive policy_archive, optimizer_archive;
-  archive.read("policy", policy_archive);
+  load_module_checked(archive, "policy", *policy_);
+  torch::serialize::InputArchive optimizer_archive;
   archive.read("optimizer", optimizer_archive);
-  policy_->load(policy_archive);
   optimizer_.load(optimizer_archive);
   torch::Tensor generator_state, lr;
   archive.read("generator", generator_state);

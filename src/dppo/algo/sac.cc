@@ -271,9 +271,13 @@ void Sac::save(torch::serialize::OutputArchive& archive) const {
 
 void Sac::load(torch::serialize::InputArchive& archive) {
   for_each_part(*this, [&archive](const std::string& key, auto& part) {
-    torch::serialize::InputArchive part_archive;
-    archive.read(key, part_archive);
-    part.load(part_archive);
+    if constexpr (std::is_base_of_v<torch::nn::Module, std::decay_t<decltype(part)>>) {
+      load_module_checked(archive, key, part);
+    } else {
+      torch::serialize::InputArchive part_archive;
+      archive.read(key, part_archive);
+      part.load(part_archive);
+    }
   });
   torch::Tensor log_alpha, generator_state, collected;
   archive.read("log_alpha", log_alpha);

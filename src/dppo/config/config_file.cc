@@ -11,7 +11,8 @@
 #include <variant>
 #include <vector>
 
-#include "dppo/tasks/registry.h"
+#include "dppo/config/toml_guard.h"
+#include "dppo/tasks/task_configs.h"
 
 namespace dppo {
 
@@ -136,6 +137,7 @@ void apply_table(std::vector<Field>& all, const toml::table& table, const std::s
 }
 
 toml::table parse(std::string_view text, const std::string& source) {
+  check_toml_text(text, source);
   try {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
@@ -210,6 +212,20 @@ void apply_config_file(TrainConfig& config, const std::string& path) {
   apply_config_file(config, std::filesystem::path(path), 0);
 }
 
+namespace {
+bool is_toml(const std::string& text) {
+  try {
+    check_toml_text(text, "--set");
+    (void)toml::parse(text);
+    return true;
+  } catch (const ConfigError&) {
+    return false;
+  } catch (const toml::parse_error&) {
+    return false;
+  }
+}
+}  // namespace
+
 void apply_override(TrainConfig& config, std::string_view assignment) {
   const auto equals = assignment.find('=');
   if (equals == std::string_view::npos || equals == 0) {
@@ -218,10 +234,7 @@ void apply_override(TrainConfig& config, std::string_view assignment) {
   const std::string key(assignment.substr(0, equals));
   const std::string value(assignment.substr(equals + 1));
   std::string text = key + " = " + value;
-  // a bare word such as cvar is a string
-  try {
-    (void)toml::parse(text);
-  } catch (const toml::parse_error&) {
+  if (!is_toml(text)) {  // a bare word such as cvar is a string
     std::ostringstream quoted;
     quoted << key << " = " << toml::value<std::string>(value);
     text = quoted.str();

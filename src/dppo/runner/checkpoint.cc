@@ -26,11 +26,36 @@ torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const std::st
 // The policy's shape; "action_limit" is absent in checkpoints written before SAC existed.
 PolicyShape read_shape(torch::serialize::InputArchive& archive) {
   const auto t = read_tensor(archive, "shape");
+  if (t.dtype() != torch::kLong || t.numel() != 4) throw ContentError("'shape' is not 4 integers");
   PolicyShape shape{t[0].item<int64_t>(), t[1].item<int64_t>(), t[2].item<int64_t>(),
                     t[3].item<int64_t>()};
   torch::Tensor limit;
   if (archive.try_read("action_limit", limit)) shape.action_limit = limit.item<double>();
+  const auto within = [](int64_t x, int64_t lo, int64_t hi) { return x >= lo && x <= hi; };
+  if (!within(shape.num_obs, 1, 1 << 20) || !within(shape.num_actions, 1, 1 << 12) ||
+      !within(shape.beta_column, -1, shape.num_obs - 1) ||
+      !within(shape.critic_outputs, 1, 1 << 16) ||
+      !(shape.action_limit >= 0 && shape.action_limit < 1e6)) {
+    throw ContentError("'shape' / 'action_limit' out of range");
+  }
   return shape;
+}
+
+std::string first_line(const std::string& text) { return text.substr(0, text.find('\n')); }
+
+// A sealed file holds what some dppo wrote, yet its content may not fit this build (or was
+// re-sealed by hand): LibTorch's errors and the content checks are reported against the file,
+// never as a crash or a LibTorch backtrace.
+template <typename Read>
+auto reading(const std::filesystem::path& path, Read&& read) {
+  try {
+    return read();
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(path.string() + ": unreadable checkpoint content (" +
+                             first_line(e.what_without_backtrace()) + ")");
+  } catch (const ContentError& e) {
+    throw std::runtime_error(path.string() + ": checkpoint content does not fit: " + e.what());
+  }
 }
 
 // Checkpoints are sealed (util/files.h): a damaged file is rejected before LibTorch parses any
@@ -54,7 +79,11 @@ void open_archive(torch::serialize::InputArchive& archive, const std::filesystem
     throw std::runtime_error(path.string() + ": not a dppo checkpoint (cannot read archive)");
   }
   torch::Tensor version;
-  if (!archive.try_read("format_version", version) || version.item<int64_t>() != kFormatVersion) {
+  const bool supported = reading(path, [&] {
+    return archive.try_read("format_version", version) && version.numel() == 1 &&
+           version.item<int64_t>() == kFormatVersion;
+  });
+  if (!supported) {
     throw std::runtime_error(path.string() + ": unsupported checkpoint format (expected version " +
                              std::to_string(kFormatVersion) + ")");
   }
@@ -74,8 +103,12 @@ TrainingState read_state(torch::serialize::InputArchive& archive) {
                       read_tensor(archive, "total_steps").item<int64_t>(),
                       read_tensor(archive, "elapsed_seconds").item<double>(),
                       {}};
+  if (state.iteration < 0 || state.total_steps < 0 || !(state.elapsed_seconds >= 0)) {
+    throw ContentError("negative or non-finite 'iteration' / 'total_steps' / 'elapsed_seconds'");
+  }
   torch::Tensor env_state;  // absent in checkpoints written before it existed
   if (archive.try_read("env_state", env_state)) {
+    env_state = env_state.to(torch::kLong).contiguous();
     const auto* values = env_state.data_ptr<int64_t>();
     state.env_state.assign(values, values + env_state.numel());
   }
@@ -106,29 +139,31 @@ void save_checkpoint(const std::filesystem::path& path, const TrainConfig& confi
 TrainingState restore_checkpoint(const std::filesystem::path& path, Algorithm& algorithm) {
   torch::serialize::InputArchive archive;
   open_archive(archive, path);
-  const PolicyShape saved = read_shape(archive);
-  const PolicyShape& current = algorithm.policy()->shape();
-  if (saved.num_obs != current.num_obs || saved.num_actions != current.num_actions ||
-      saved.critic_outputs != current.critic_outputs ||
-      saved.action_limit != current.action_limit) {
-    throw std::runtime_error(path.string() + ": checkpoint shape does not match the config");
-  }
-  algorithm.load(archive);
-  return read_state(archive);
+  return reading(path, [&] {
+    const PolicyShape saved = read_shape(archive);
+    const PolicyShape& current = algorithm.policy()->shape();
+    if (saved.num_obs != current.num_obs || saved.num_actions != current.num_actions ||
+        saved.critic_outputs != current.critic_outputs ||
+        saved.action_limit != current.action_limit) {
+      throw std::runtime_error(path.string() + ": checkpoint shape does not match the config");
+    }
+    algorithm.load(archive);
+    return read_state(archive);
+  });
 }
 
 LoadedPolicy load_policy(const std::filesystem::path& path) {
   torch::serialize::InputArchive archive;
   open_archive(archive, path);
-  LoadedPolicy loaded;
-  loaded.config = read_config(archive, path);
-  loaded.policy = ActorCritic(read_shape(archive), loaded.config.policy);
-  torch::serialize::InputArchive policy_archive;
-  archive.read("policy", policy_archive);
-  loaded.policy->load(policy_archive);
-  loaded.policy->eval();
-  loaded.state = read_state(archive);
-  return loaded;
+  return reading(path, [&] {
+    LoadedPolicy loaded;
+    loaded.config = read_config(archive, path);
+    loaded.policy = ActorCritic(read_shape(archive), loaded.config.policy);
+    load_module_checked(archive, "policy", *loaded.policy);
+    loaded.policy->eval();
+    loaded.state = read_state(archive);
+    return loaded;
+  });
 }
 
 }  // namespace dppo

@@ -25,13 +25,16 @@ std::string MetricsRow::json() const {
   return row.dump();
 }
 
-MetricsLog::MetricsLog(const std::filesystem::path& path, bool append) {
+MetricsLog::MetricsLog(const std::filesystem::path& path, bool append) : path_(path) {
   std::filesystem::create_directories(path.parent_path());
   file_.open(path, append ? std::ios::app : std::ios::trunc);
   if (!file_) throw std::runtime_error(path.string() + ": cannot open metrics log for writing");
 }
 
-void MetricsLog::write(const MetricsRow& row) { file_ << row.json() << "\n" << std::flush; }
+void MetricsLog::write(const MetricsRow& row) {
+  file_ << row.json() << "\n" << std::flush;
+  if (!file_) throw std::runtime_error(path_.string() + ": write failed (disk full?)");
+}
 
 void keep_rows_through(const std::filesystem::path& path, int64_t iteration) {
   if (!std::filesystem::exists(path)) return;

@@ -25,9 +25,12 @@ class MetricsRow {
 class MetricsLog {
  public:
   MetricsLog(const std::filesystem::path& path, bool append);
+  // Throws naming the file when the row cannot be written (a full disk): the run stops before
+  // the iteration's checkpoint, so log and checkpoint still agree.
   void write(const MetricsRow& row);
 
  private:
+  std::filesystem::path path_;
   std::ofstream file_;
 };
 

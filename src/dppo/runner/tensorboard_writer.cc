@@ -85,14 +85,59 @@ void TensorBoardWriter::write(int64_t step,
   write_record(event.SerializeAsString());
 }
 
-void TensorBoardWriter::write_record(const std::string& data) {
+namespace {
+
+std::string framed(const std::string& data) {
   std::string length;
-  const uint64_t n = data.size();
-  append_little_endian(length, n, 8);
+  append_little_endian(length, data.size(), 8);
   std::string record = length;
   append_little_endian(record, masked_crc32c(length), 4);
   record += data;
   append_little_endian(record, masked_crc32c(data), 4);
+  return record;
+}
+
+// The records of an event file in order, up to the first one that is torn or damaged.
+std::vector<std::string> intact_records(const std::string& file) {
+  std::vector<std::string> records;
+  for (size_t at = 0; at + 12 <= file.size();) {
+    const uint64_t n = read_little_endian(file, at, 8);
+    if (read_little_endian(file, at + 8, 4) != masked_crc32c(file.substr(at, 8))) break;
+    if (file.size() - at < 16 || n > file.size() - at - 16) break;
+    std::string data = file.substr(at + 12, n);
+    if (read_little_endian(file, at + 12 + n, 4) != masked_crc32c(data)) break;
+    records.push_back(std::move(data));
+    at += 16 + n;
+  }
+  return records;
+}
+
+bool time_indexed(const tensorboard::Event& event) {
+  const auto& values = event.summary().value();
+  return !values.empty() && values[0].tag().ends_with("/time");
+}
+
+}  // namespace
+
+void keep_events_through(const std::filesystem::path& dir, int64_t iteration,
+                         double elapsed_seconds) {
+  if (!std::filesystem::is_directory(dir)) return;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (!entry.path().filename().string().starts_with("events.out.tfevents.")) continue;
+    const std::string file = read_regular_file(entry.path());
+    std::string kept;
+    for (const auto& data : intact_records(file)) {
+      tensorboard::Event event;
+      if (!event.ParseFromString(data)) break;
+      const double last = time_indexed(event) ? elapsed_seconds : static_cast<double>(iteration);
+      if (!event.has_summary() || event.step() <= last) kept += framed(data);
+    }
+    if (kept != file) write_file_atomically(entry.path(), kept);
+  }
+}
+
+void TensorBoardWriter::write_record(const std::string& data) {
+  const std::string record = framed(data);
   file_.write(record.data(), static_cast<std::streamsize>(record.size()));
   file_.flush();
   if (!file_) throw std::runtime_error(path_.string() + ": write failed");

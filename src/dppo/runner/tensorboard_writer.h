@@ -31,6 +31,14 @@ class TensorBoardWriter {
   std::ofstream file_;
 };
 
+// What a resume keeps of the event files in `dir`: events of iterations <= `iteration`, the
+// time-indexed ones (tags ending in /time, step = seconds) up to `elapsed_seconds`, and no torn
+// last record. Event files are append-only, so iterations a killed run logged after its last
+// checkpoint would otherwise show twice once they are re-run; a changed file is rewritten
+// atomically.
+void keep_events_through(const std::filesystem::path& dir, int64_t iteration,
+                         double elapsed_seconds);
+
 // rsl_rl's tag of a metrics.jsonl key: mean_return -> Train/mean_reward, value_loss ->
 // Loss/value_function, action_std -> Policy/mean_noise_std, steps_per_s -> Perf/total_fps,
 // episode/X -> Episode/X; other keys go under Train/.

@@ -103,7 +103,10 @@ TrainResult Loop::run() {
   // each iteration's metrics row is written before its checkpoint: rows a kill left beyond the
   // checkpoint are dropped, so the log holds iterations 1..k exactly once
   const auto metrics = options_.run_dir / "metrics.jsonl";
-  if (options_.resume) keep_rows_through(metrics, state_.iteration);
+  if (options_.resume) {
+    keep_rows_through(metrics, state_.iteration);
+    keep_events_through(options_.run_dir, state_.iteration, state_.elapsed_seconds);
+  }
   log_.emplace(metrics, options_.resume);
   if (config_.runner.tensorboard) tensorboard_.emplace(options_.run_dir);
   // a resumed run starts fresh episodes, seeded by where it resumes

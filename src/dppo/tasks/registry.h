@@ -1,5 +1,5 @@
 // The list of tasks: one place that names every task, builds its batched environment and lists
-// the config section each task declares in its folder.
+// the reward-shaping baseline it trains with (its config section: tasks/task_configs.h).
 #pragma once
 
 #include <memory>
@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "dppo/config/field.h"
 #include "dppo/config/train_config.h"
 #include "dppo/env/vec_env.h"
 
@@ -33,9 +32,5 @@ std::unique_ptr<VecEnv> make_task(const TrainConfig& config, const TaskOptions& 
 
 // The reward-shaping baseline a config's task trains with, if any.
 std::optional<RewardShapingBaseline> reward_shaping(const TrainConfig& config);
-
-// The keys of every task's config section, and the checks across each section's keys.
-std::vector<Field> task_config_fields(TrainConfig& config);
-void validate_task_configs(const TrainConfig& config);  // throws ConfigError
 
 }  // namespace dppo

@@ -23,14 +23,6 @@ std::runtime_error failure(const std::filesystem::path& path, const std::string&
   return std::runtime_error(path.string() + ": " + what);
 }
 
-uint64_t get(const std::string& in, size_t offset, int bytes) {
-  uint64_t value = 0;
-  for (int b = 0; b < bytes; ++b) {
-    value |= static_cast<uint64_t>(static_cast<unsigned char>(in[offset + b])) << (8 * b);
-  }
-  return value;
-}
-
 void sync_or_throw(int fd, const std::filesystem::path& path) {
   if (fsync(fd) != 0) throw failure(path, std::string("fsync failed: ") + std::strerror(errno));
 }
@@ -39,6 +31,14 @@ void sync_or_throw(int fd, const std::filesystem::path& path) {
 
 void append_little_endian(std::string& out, uint64_t value, int bytes) {
   for (int b = 0; b < bytes; ++b) out.push_back(static_cast<char>((value >> (8 * b)) & 0xff));
+}
+
+uint64_t read_little_endian(const std::string& in, size_t offset, int bytes) {
+  uint64_t value = 0;
+  for (int b = 0; b < bytes; ++b) {
+    value |= static_cast<uint64_t>(static_cast<unsigned char>(in[offset + b])) << (8 * b);
+  }
+  return value;
 }
 
 uint32_t crc32c(const void* data, size_t size) {
@@ -114,18 +114,18 @@ bool is_sealed(const std::string& bytes) {
 std::string unseal(const std::string& bytes, const std::filesystem::path& path) {
   if (!is_sealed(bytes)) throw failure(path, "not a sealed dppo file (no DPPOSEAL header)");
   if (bytes.size() < kHeader) throw failure(path, "damaged: truncated header");
-  const uint64_t version = get(bytes, sizeof kMagic, 4);
+  const uint64_t version = read_little_endian(bytes, sizeof kMagic, 4);
   if (version != kSealVersion) {
     throw failure(path, "unsupported seal version " + std::to_string(version) + " (expected " +
                             std::to_string(kSealVersion) + ")");
   }
-  const uint64_t length = get(bytes, sizeof kMagic + 4, 8);
+  const uint64_t length = read_little_endian(bytes, sizeof kMagic + 4, 8);
   if (length != bytes.size() - kHeader) {
     throw failure(path, "damaged: " + std::to_string(bytes.size() - kHeader) +
                             " bytes of content, the header says " + std::to_string(length) +
                             " (truncated or appended to)");
   }
-  const uint32_t expected = static_cast<uint32_t>(get(bytes, sizeof kMagic + 12, 4));
+  const uint32_t expected = static_cast<uint32_t>(read_little_endian(bytes, sizeof kMagic + 12, 4));
   if (crc32c(bytes.data() + kHeader, length) != expected) {
     throw failure(path,
                   "damaged: checksum mismatch (CRC-32C), the content is not what was written");

@@ -15,6 +15,8 @@ uint32_t crc32c(const void* data, size_t size);
 // Appends the low `bytes` bytes of `value`, little-endian (the byte order of dppo's and
 // TFRecord's binary headers).
 void append_little_endian(std::string& out, uint64_t value, int bytes);
+// The `bytes`-byte little-endian number at `offset` of `in` (the caller checks the bounds).
+uint64_t read_little_endian(const std::string& in, size_t offset, int bytes);
 
 // Writes `bytes` to a temporary file beside `path`, fsyncs it, renames it over `path` and fsyncs
 // the directory. Throws std::runtime_error naming the path on any failure (the old file stays).

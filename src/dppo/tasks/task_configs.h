@@ -1,0 +1,16 @@
+// The config sections the tasks declare in their folders: their keys and the checks across each
+// section's keys. Kept apart from the registry (which builds the envs) so the config system
+// compiles without MuJoCo or LibTorch (fuzz/config_fuzz.cc builds it under sanitizers).
+#pragma once
+
+#include <vector>
+
+#include "dppo/config/field.h"
+#include "dppo/config/train_config.h"
+
+namespace dppo {
+
+std::vector<Field> task_config_fields(TrainConfig& config);
+void validate_task_configs(const TrainConfig& config);  // throws ConfigError
+
+}  // namespace dppo
