@@ -1,8 +1,9 @@
 """Experiment A's table and figure from results/algorithm_comparison/TERRAIN (written by
 experiments/algorithm_comparison.sh): for each method, the evaluation of the last checkpoint of
 each seed (deterministic actions at the neutral beta, the original reward) as the mean over
-seeds with its 95% confidence interval (Student t) and the range, and the evaluation return of
-every checkpoint against samples and against training time (mean and 95% band over seeds).
+seeds with its 95% confidence interval (Student t) and the range, beside the training return of
+the last iteration, and the evaluation return of every checkpoint against samples and against
+training time (mean and 95% band over seeds).
     python3 experiments/comparison_table.py results/algorithm_comparison/flat
 Writes table.md, table.json and curves.png into that directory and prints the table."""
 import json
@@ -17,8 +18,20 @@ import matplotlib.pyplot as plt  # noqa: E402
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent / "scripts"))
 from report_inputs import mean_and_band  # noqa: E402
 
+# the evaluation's columns, and the training return (the stochastic policy's mean episode
+# return in the last iteration that ended episodes, on the training reward): a view of each
+# seed that does not depend on the evaluation protocol
 COLUMNS = [("mean_return", "return"), ("lin_vel_error", "lin. vel. error (m/s)"),
-           ("fall_rate", "falls")]
+           ("fall_rate", "falls"), ("train_return", "training return")]
+
+
+def last_return(rows, iteration):
+    """The training return of the last row at or before `iteration` in which episodes ended
+    (on flat ground episodes end together: some iterations end none)."""
+    for i in sorted((i for i in rows if i <= iteration), reverse=True):
+        if rows[i].get("mean_return") is not None:
+            return rows[i]["mean_return"]
+    return float("nan")
 
 
 def seed_results(seed_dir):
@@ -30,7 +43,8 @@ def seed_results(seed_dir):
         iteration, table = int(path.stem[2:]), json.loads(path.read_text())
         if table and iteration in rows:
             row = rows[iteration]
-            out.append((iteration, row["total_steps"], row["elapsed_s"], table[0]))
+            evaluation = dict(table[0], train_return=last_return(rows, iteration))
+            out.append((iteration, row["total_steps"], row["elapsed_s"], evaluation))
     return sorted(out, key=lambda r: r[0])
 
 
@@ -66,7 +80,8 @@ def markdown(table):
         lines.append(f"| {method} | {row['mean_return']['n']} | {samples} | " +
                      " | ".join(cells) + " |")
     note = ("\nmean ± 95% confidence half-width over seeds [min, max]; the last checkpoint of "
-            "each seed, deterministic, neutral beta, original reward\n")
+            "each seed, deterministic, neutral beta, original reward; training return: the "
+            "mean episode return of the last iteration (stochastic actions)\n")
     return "\n".join(lines) + "\n" + note
 
 
@@ -84,20 +99,28 @@ def band_plot(ax, seeds, x_of, color, label):
     ax.plot(xs, means, marker="o", ms=3, color=color, label=f"{label} ({len(seeds)})")
     if len(seeds) > 1:
         ax.fill_between(xs, lows, highs, color=color, alpha=0.2)
+    for s in seeds:  # each seed too: with 2-3 seeds the t band is wide
+        ax.plot([x_of(r) for r in s], [r[3]["mean_return"] for r in s], color=color, lw=0.7,
+                alpha=0.5)
+    return [r[3]["mean_return"] for s in seeds for r in s]
 
 
 def plot(curves, path):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    values = []
     for i, (method, seeds) in enumerate(curves.items()):
-        band_plot(axes[0], seeds, lambda r: r[1], f"C{i}", method)
+        values += band_plot(axes[0], seeds, lambda r: r[1], f"C{i}", method)
         band_plot(axes[1], seeds, lambda r: r[2] / 3600, f"C{i}", method)
+    margin = 0.1 * (max(values) - min(values) + 1e-9)
+    for ax in axes:  # the seeds' range; a band beyond it is clipped
+        ax.set_ylim(min(values) - margin, max(values) + margin)
     axes[0].set_xlabel("samples")
     axes[1].set_xlabel("training time (h, this machine)")
     for ax in axes:
         ax.set_ylabel("evaluation return (neutral beta)")
         ax.grid(alpha=0.3)
         ax.legend()
-    fig.suptitle("Experiment A: one sample budget; mean and 95% band over seeds (n)")
+    fig.suptitle("Experiment A: one sample budget; mean, 95% band and each of the n seeds")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
 

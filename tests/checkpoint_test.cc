@@ -103,7 +103,7 @@ TEST(Checkpoint, EveryDamagedByteIsRejectedBeforeParsing) {
   std::mt19937 rng(3);
   std::uniform_int_distribution<size_t> position(0, good.size() - 1);
   std::uniform_int_distribution<int> bit(0, 7);
-  for (int trial = 0; trial < 200; ++trial) {
+  for (int trial = 0; trial < 300; ++trial) {
     std::string bad = good;
     bad[position(rng)] ^= static_cast<char>(1 << bit(rng));
     write_file_atomically(dir / "bad.pt", bad);

@@ -184,6 +184,34 @@ TEST(LocomotionEnv, DefaultPoseStandsOnFlatGroundAndOnATilePlatform) {
   }
 }
 
+// legged_gym's reset (joints x U(0.5, 1.5), base velocities U(-0.5, 0.5)) holds in evaluation
+// too: evaluation robots on flat ground start apart, and the same seed gives the same start.
+TEST(LocomotionEnv, EvaluationRobotsStartFromLeggedGymsResetState) {
+  TrainConfig config;
+  config.task = "locomotion_flat";
+  auto world = make_locomotion_world(config, {true, 0.0}, false);
+  const auto start = [&](uint64_t seed) {
+    LocomotionEnv env(world, 0);
+    Rng rng(seed);
+    env.reset(rng);
+    const mjData* d = env.data();
+    std::vector<double> state(d->qpos + 7, d->qpos + 7 + kNumJoints);
+    state.insert(state.end(), d->qvel, d->qvel + 6);
+    return state;
+  };
+  const auto a = start(1), b = start(2);
+  EXPECT_EQ(a, start(1));
+  EXPECT_NE(a, b);
+  const auto& pose = default_joint_angles();
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (pose[j] == 0) continue;
+    const double scale = a[j] / pose[j];
+    EXPECT_GE(scale, 0.5);
+    EXPECT_LE(scale, 1.5);
+  }
+  for (int k = 0; k < 6; ++k) EXPECT_LE(std::abs(a[kNumJoints + k]), 0.5);
+}
+
 TEST(LocomotionEnv, EvaluationSpawnsAtEveryTileCentreOnce) {
   TrainConfig config;
   config.locomotion.terrain = small_terrain();

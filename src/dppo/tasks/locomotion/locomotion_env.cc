@@ -77,7 +77,10 @@ void LocomotionEnv::observe_now(Rng& rng) {
 }
 
 // Places the robot: evaluation robots stand at tile centres with a uniform yaw, training robots
-// anywhere within 1 m; randomised robots get legged_gym's joint scaling and base velocities.
+// anywhere within 1 m. Every robot gets legged_gym's reset state (joints scaled by U(0.5, 1.5),
+// base velocities U(-0.5, 0.5)): legged_gym's reset does this in play too, so evaluation robots
+// start from different states (the paper's confidence intervals are over seeds and spawns; on
+// flat ground without it every evaluation robot walked the same trajectory).
 void LocomotionEnv::spawn(Rng& rng) {
   const bool eval = world_->options.evaluation;
   mj_resetData(model_, data_.get());
@@ -106,7 +109,7 @@ void LocomotionEnv::spawn(Rng& rng) {
   q[3] = std::cos(0.5 * yaw), q[4] = 0, q[5] = 0, q[6] = std::sin(0.5 * yaw);
   const auto& pose = default_joint_angles();
   for (int j = 0; j < kNumJoints; ++j) q[7 + j] = pose[j];
-  if (world_->randomize) randomize_initial_state(data_.get(), rng);
+  randomize_initial_state(data_.get(), rng);
   mj_forward(model_, data_.get());
 }
 
