@@ -120,6 +120,16 @@ TEST(Config, TomlRoundTripReproducesTheConfig) {
   EXPECT_DOUBLE_EQ(back.ppo.learning_rate, 1.2345e-4);
 }
 
+// toml++'s formatter wrote such a value as a multi-line literal string that did not read back
+// (found by fuzz/config_fuzz.cc)
+TEST(Config, AnyStringValueRoundTrips) {
+  TrainConfig c;
+  c.task = "a\nb'''''f'''\"q\\\x01";
+  TrainConfig back;
+  apply_config_text(back, to_toml(c), "written.toml");
+  EXPECT_EQ(back.task, c.task);
+}
+
 TEST(Config, ShippedConfigsAreValid) {
   for (const auto& entry :
        std::filesystem::recursive_directory_iterator(DPPO_SOURCE_DIR "/configs")) {

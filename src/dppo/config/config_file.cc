@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -147,16 +148,36 @@ toml::table parse(std::string_view text, const std::string& source) {
   }
 }
 
+// A TOML basic string of any text. toml++'s own formatter may choose a multi-line literal
+// string, which cannot hold three quotes in a row and then does not read back (found by
+// fuzz/config_fuzz.cc: a config.toml a resume could not read).
+std::string toml_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      char escape[8];
+      std::snprintf(escape, sizeof escape, "\\u%04x", static_cast<unsigned char>(c));
+      out += escape;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
 void format_value(std::ostream& out, const FieldRef& ref) {
   std::visit(
       [&](auto value) {
         using T = std::remove_pointer_t<decltype(value)>;
         if constexpr (std::is_same_v<T, ChoiceRef>) {
-          out << toml::value<std::string>(value.get());
+          out << toml_string(value.get());
         } else if constexpr (std::is_same_v<T, bool>) {
           out << (*value ? "true" : "false");
         } else if constexpr (std::is_same_v<T, std::string>) {
-          out << toml::value<std::string>(*value);
+          out << toml_string(*value);
         } else if constexpr (std::is_same_v<T, double>) {
           out << toml::value<double>(*value);
         } else if constexpr (std::is_same_v<T, std::vector<int>> ||
@@ -236,7 +257,7 @@ void apply_override(TrainConfig& config, std::string_view assignment) {
   std::string text = key + " = " + value;
   if (!is_toml(text)) {  // a bare word such as cvar is a string
     std::ostringstream quoted;
-    quoted << key << " = " << toml::value<std::string>(value);
+    quoted << key << " = " << toml_string(value);
     text = quoted.str();
   }
   apply_config_text(config, text, "--set");
