@@ -35,9 +35,10 @@ void load_module_checked(torch::serialize::InputArchive& archive, const std::str
   size_t i = 0;
   for (const auto& item : module.named_parameters()) {
     const std::string name = key + "." + item.key();
-    if (shape_text(item.value()) != expected[i++]) {
+    const std::string& want = expected[i++];
+    if (shape_text(item.value()) != want) {
       throw ContentError(name + " is " + shape_text(item.value()) + ", the config makes it " +
-                         expected[i - 1]);
+                         want);
     }
     if (!all_finite(item.value())) throw ContentError(name + " holds a non-finite value");
   }

@@ -236,12 +236,9 @@ void apply_config_file(TrainConfig& config, const std::string& path) {
 namespace {
 bool is_toml(const std::string& text) {
   try {
-    check_toml_text(text, "--set");
-    (void)toml::parse(text);
+    (void)parse(text, "--set");
     return true;
   } catch (const ConfigError&) {
-    return false;
-  } catch (const toml::parse_error&) {
     return false;
   }
 }
