@@ -27,6 +27,9 @@ find_package(ONNX REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(Boost REQUIRED)
+# distributed training: c10d's ProcessGroupGloo is in libtorch_cpu, its headers need Gloo's
+find_path(GLOO_INCLUDE_DIR gloo/algorithm.h REQUIRED)
+find_library(GLOO_LIBRARY gloo REQUIRED)
 
 file(GLOB_RECURSE DPPO_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/dppo/*.cc)
 list(FILTER DPPO_SOURCES EXCLUDE REGEX "src/dppo/viz/|tensorboard_writer.cc|util/files.cc")
@@ -55,7 +58,8 @@ target_include_directories(dppo PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/s
                                        $<INSTALL_INTERFACE:include>)
 target_link_libraries(dppo PUBLIC ${TORCH_LIBRARIES} mujoco::mujoco tomlplusplus::tomlplusplus
                                   Threads::Threads onnx onnx_proto nlohmann_json::nlohmann_json
-                                  dppo_events)
+                                  dppo_events ${GLOO_LIBRARY})
+target_include_directories(dppo PRIVATE ${GLOO_INCLUDE_DIR})
 target_compile_options(dppo PUBLIC -Wall -Wextra -Wno-unused-parameter)
 # LibTorch headers cost ~15 s per file; one precompiled header serves the library, app and tests.
 target_precompile_headers(dppo PRIVATE <torch/torch.h>)

@@ -2,15 +2,20 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "commands.h"
+#include "dppo/config/config_file.h"
+#include "dppo/distributed/collective.h"
 #include "dppo/eval/risk_sweep.h"
 #include "dppo/runner/checkpoint.h"
 #include "dppo/runner/trainer.h"
 #include "dppo/util/files.h"
+#include "launch_ranks.h"
 
 namespace dppo::cli {
 
@@ -31,26 +36,94 @@ struct TrainArgs {
   std::string out;
   bool resume = false;
   int eval_episodes = 0;
+  int nproc = 1;
+  double timeout_s = 120;
 };
 
+// The config without what may differ between ranks (threads follow each machine's cores).
+std::string shared_part(TrainConfig config) {
+  config.env.num_threads = config.runner.torch_threads = 0;
+  return to_toml(config);
+}
+
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream in_a(a), in_b(b);
+  std::string line_a, line_b;
+  while (true) {
+    const bool more_a = static_cast<bool>(std::getline(in_a, line_a));
+    const bool more_b = static_cast<bool>(std::getline(in_b, line_b));
+    if (!more_a && !more_b) return "";
+    if (!more_a || !more_b || line_a != line_b) {
+      return "'" + (more_b ? line_b : "") + "' where rank 0 has '" + (more_a ? line_a : "") + "'";
+    }
+  }
+}
+
+// Rank 0's config is the run's. A rank that resolved its own (not resuming) must have the same,
+// but for its threads; a resuming rank > 0 takes rank 0's, with its own --threads.
+TrainConfig agree_on_config(Collective& collective, const TrainConfig& own, bool has_own,
+                            int threads) {
+  const std::string truth = collective.broadcast(collective.rank() == 0 ? to_toml(own) : "");
+  TrainConfig config;
+  apply_config_text(config, truth, "rank 0's config");
+  const std::string difference =
+      has_own ? first_difference(shared_part(config), shared_part(own)) : "";
+  if (collective.any(!difference.empty())) {
+    throw std::runtime_error(
+        difference.empty()
+            ? "another rank's config differs from rank 0's (its message names the key)"
+            : "rank " + std::to_string(collective.rank()) +
+                  "'s config differs from rank 0's: " + difference);
+  }
+  if (has_own) {
+    config.env.num_threads = own.env.num_threads;
+    config.runner.torch_threads = own.runner.torch_threads;
+  } else if (threads > 0) {
+    config.env.num_threads = config.runner.torch_threads = threads;
+  }
+  validate(config);
+  return config;
+}
+
 int run_train(const TrainArgs& args) {
+  if (args.nproc > 1) return launch_local_ranks(args.nproc);
   const std::filesystem::path dir(args.out);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  const auto collective = std::make_shared<Collective>(
+      world_from_environment(),
+      std::chrono::milliseconds(static_cast<int64_t>(args.timeout_s * 1000)));
+  const bool leader = collective->rank() == 0;
   const bool has_run = std::filesystem::exists(dir / "latest.pt");
-  if (args.resume && !has_run) {
+  if (leader && args.resume && !has_run) {
     throw std::runtime_error(args.out + ": no latest.pt to resume from");
   }
-  if (!args.resume && has_run) {
+  if (leader && !args.resume && has_run) {
     throw std::runtime_error(args.out +
                              " already holds a run: pass --resume to continue it, or "
                              "choose another --out");
   }
   // a resumed run starts from its own saved config; --config / --set may extend it
-  const TrainConfig config = args.config.resolve(args.resume ? (dir / "config.toml").string() : "");
-  std::cout << "training " << config.task << " (" << algorithm_name(config) << ", "
-            << sign_convention(config.risk.metric) << ") into " << args.out << "\n";
-  const TrainResult result = train(config, {dir, args.resume, &g_stop_requested, true});
+  const bool has_own = leader || !args.resume;
+  TrainConfig config;
+  if (has_own) config = args.config.resolve(args.resume ? (dir / "config.toml").string() : "");
+  if (!collective->alone()) {
+    config = agree_on_config(*collective, config, has_own, args.config.threads);
+  }
+  if (leader) {
+    std::cout << "training " << config.task << " (" << algorithm_name(config) << ", "
+              << sign_convention(config.risk.metric) << ") into " << args.out;
+    if (!collective->alone()) std::cout << " on " << collective->size() << " ranks";
+    std::cout << "\n";
+  }
+  const TrainOptions options{dir, args.resume, &g_stop_requested, leader, collective};
+  const TrainResult result = train(config, options);
+  if (!collective->alone()) {
+    std::printf("rank %d: %lld iterations, parameters fingerprint %016llx\n", collective->rank(),
+                static_cast<long long>(result.iterations),
+                static_cast<unsigned long long>(result.fingerprint));
+    if (!leader) return result.interrupted ? 130 : 0;
+  }
   if (result.interrupted) {
     std::cout << "interrupted: " << (dir / "latest.pt").string() << " holds iteration "
               << result.iterations << "; continue with --resume\n";
@@ -80,6 +153,17 @@ void add_train_command(CLI::App& app) {
   args->config.add_to(*command);
   command->add_option("--out", args->out, "run directory")->required();
   command->add_flag("--resume", args->resume, "continue the run in --out from its latest.pt");
+  command
+      ->add_option("--nproc", args->nproc,
+                   "start N local ranks of one data-parallel run (each with its own envs and "
+                   "--threads); for several machines set RANK, WORLD_SIZE, MASTER_ADDR, "
+                   "MASTER_PORT as for torchrun (README: Training on several machines)")
+      ->check(CLI::Range(1, 1024));
+  command
+      ->add_option("--timeout", args->timeout_s,
+                   "seconds a rank waits for the others in a collective before it names the "
+                   "lost rank and exits")
+      ->check(CLI::PositiveNumber);
   command->add_option("--eval-episodes", args->eval_episodes,
                       "after training, print the risk-sweep table over this many episodes "
                       "per beta and write it to DIR/risk_table.json (0 = skip)");

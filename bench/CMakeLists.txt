@@ -15,3 +15,8 @@ target_precompile_headers(locomotion_bench REUSE_FROM dppo)
 add_executable(terrain_geometry_bench terrain_geometry_bench.cc)
 target_link_libraries(terrain_geometry_bench PRIVATE dppo)
 target_precompile_headers(terrain_geometry_bench REUSE_FROM dppo)
+
+# the collectives of data-parallel training between local processes (c10d Gloo on loopback)
+add_executable(allreduce_bench allreduce_bench.cc)
+target_link_libraries(allreduce_bench PRIVATE dppo)
+target_precompile_headers(allreduce_bench REUSE_FROM dppo)

@@ -5,6 +5,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config
   libmujoco-dev libqhull-dev          # physics (MuJoCo's CMake config needs qhull)
   libtorch-dev libopenblas0-openmp    # networks; OpenBLAS replaces the slow reference BLAS
+  libgloo-dev                         # distributed training (c10d ProcessGroupGloo's headers)
   libtomlplusplus-dev libcli11-dev    # configs and command line
   nlohmann-json3-dev                  # JSON (tables, metrics, metadata)
   libonnx-dev libprotobuf-dev         # ONNX export and its checker

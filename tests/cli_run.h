@@ -5,6 +5,9 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace dppo::testing {
@@ -27,6 +30,20 @@ inline CliResult run_shell(const std::string& command) {
 // `prefix` goes before the program (e.g. "env -u DISPLAY" or "xvfb-run -a").
 inline CliResult run_cli(const std::string& args, const std::string& prefix = "") {
   return run_shell(prefix + " " + std::string(DPPO_CLI) + " " + args);
+}
+
+// A directory of that name under the temp directory, removed if it was there.
+inline std::filesystem::path fresh_temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+inline std::string read_text(const std::filesystem::path& path) {
+  std::ifstream file(path);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
 }
 
 }  // namespace dppo::testing

@@ -15,17 +15,10 @@ using Result = dppo::testing::CliResult;
 Result run(const std::string& args) { return dppo::testing::run_cli(args); }
 
 fs::path fresh_dir(const std::string& name) {
-  const auto dir = fs::temp_directory_path() / ("dppo_cli_" + name);
-  fs::remove_all(dir);
-  return dir;
+  return dppo::testing::fresh_temp_dir("dppo_cli_" + name);
 }
 
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+std::string read(const fs::path& p) { return dppo::testing::read_text(p); }
 
 int count_lines(const fs::path& p) {
   std::ifstream f(p);

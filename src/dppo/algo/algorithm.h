@@ -66,6 +66,9 @@ class Algorithm {
   // top-level keys of a checkpoint archive.
   virtual void save(torch::serialize::OutputArchive& archive) const = 0;
   virtual void load(torch::serialize::InputArchive& archive) = 0;
+  // A new seed for the random generator (action noise, sampling): a resumed rank > 0 draws its
+  // own stream, not rank 0's saved one.
+  virtual void reseed(uint64_t seed) = 0;
   // What a user should know at the start of a run (e.g. the replay buffer's memory); "" = nothing.
   virtual std::string summary() const { return ""; }
 };

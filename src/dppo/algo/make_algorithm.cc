@@ -12,13 +12,16 @@ PolicyShape policy_shape(const TrainConfig& config, const EnvSpec& spec) {
 }
 
 std::unique_ptr<Algorithm> make_algorithm(const TrainConfig& config, const EnvSpec& spec,
-                                          int64_t num_envs) {
+                                          int64_t num_envs,
+                                          std::shared_ptr<Collective> collective) {
   ActorCritic policy(policy_shape(config, spec), config.policy);
+  const uint64_t seed = rank_seed(config.seed, collective->rank());
   if (config.algorithm == AlgorithmKind::kPpo) {
     return std::make_unique<Ppo>(policy, config.ppo, config.critic, config.risk.metric, num_envs,
-                                 config.runner.steps_per_env, config.seed);
+                                 config.runner.steps_per_env, seed, std::move(collective));
   }
-  return std::make_unique<Sac>(policy, config.sac, config.critic, config.risk.metric, config.seed);
+  return std::make_unique<Sac>(policy, config.sac, config.critic, config.risk.metric, seed,
+                               std::move(collective));
 }
 
 }  // namespace dppo

@@ -6,13 +6,17 @@
 
 #include "dppo/algo/algorithm.h"
 #include "dppo/config/train_config.h"
+#include "dppo/distributed/collective.h"
 #include "dppo/env/vec_env.h"
 
 namespace dppo {
 
 PolicyShape policy_shape(const TrainConfig& config, const EnvSpec& spec);
 
-std::unique_ptr<Algorithm> make_algorithm(const TrainConfig& config, const EnvSpec& spec,
-                                          int64_t num_envs);
+// With ranks, each rank's algorithm draws its own random stream (rank_seed) and combines its
+// learning with the others' through `collective`.
+std::unique_ptr<Algorithm> make_algorithm(
+    const TrainConfig& config, const EnvSpec& spec, int64_t num_envs,
+    std::shared_ptr<Collective> collective = std::make_shared<Collective>());
 
 }  // namespace dppo

@@ -8,6 +8,7 @@
 #include "dppo/algo/returns.h"
 #include "dppo/algo/sr_lambda.h"
 #include "dppo/algo/value_losses.h"
+#include "dppo/distributed/data_parallel.h"
 #include "dppo/risk/distortion_tensor.h"
 
 namespace dppo {
@@ -19,7 +20,8 @@ torch::Tensor flat(const torch::Tensor& t) {
 }  // namespace
 
 Ppo::Ppo(ActorCritic policy, const PpoConfig& ppo, const CriticConfig& critic, RiskMetric metric,
-         int64_t num_envs, int64_t steps_per_env, uint64_t seed)
+         int64_t num_envs, int64_t steps_per_env, uint64_t seed,
+         std::shared_ptr<Collective> collective)
     : policy_(std::move(policy)),
       ppo_(ppo),
       critic_(critic),
@@ -27,14 +29,15 @@ Ppo::Ppo(ActorCritic policy, const PpoConfig& ppo, const CriticConfig& critic, R
       optimizer_(policy_->parameters(), torch::optim::AdamOptions(ppo.learning_rate)),
       learning_rate_(ppo.learning_rate),
       generator_(at::make_generator<at::CPUGeneratorImpl>(seed)),
-      rollout_(steps_per_env, num_envs, policy_->shape()) {}
+      rollout_(steps_per_env, num_envs, policy_->shape()),
+      collective_(std::move(collective)) {}
 
 torch::Tensor Ppo::act(const torch::Tensor& raw) {
   torch::NoGradGuard no_grad;
   Rollout& r = rollout_;
   const int64_t t = step_;
   if (t == 0) r.action_std = policy_->actor->std().detach().clone();
-  policy_->update_normalizer(raw);
+  update_normalizer(*collective_, policy_, raw);
   const auto obs = policy_->normalize(raw);
   const auto mean = policy_->actor->mean(obs);
   const auto actions = mean + r.action_std * torch::randn(mean.sizes(), generator_);
@@ -127,9 +130,7 @@ void Ppo::compute_targets(Rollout& r, torch::Generator& generator) const {
   } else {
     r.value_targets = (advantages + values).unsqueeze(-1);
   }
-  if (ppo_.normalize_advantages) {
-    advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8);
-  }
+  if (ppo_.normalize_advantages) advantages = normalize_over_ranks(*collective_, advantages);
   r.advantages = advantages;
 }
 
@@ -155,16 +156,18 @@ torch::Tensor Ppo::value_loss(const torch::Tensor& pred, const torch::Tensor& ol
   return energy_distance(pred, targets);
 }
 
-void Ppo::adapt_learning_rate(const torch::Tensor& old_means, const torch::Tensor& old_std,
-                              const torch::Tensor& means, double& kl_out) {
+double Ppo::mean_kl(const torch::Tensor& old_means, const torch::Tensor& old_std,
+                    const torch::Tensor& means) const {
   torch::NoGradGuard no_grad;
   const auto std = policy_->actor->std();
-  const auto kl = (torch::log(std / old_std) +
-                   (old_std.pow(2) + (old_means - means).pow(2)) / (2 * std.pow(2)) - 0.5)
-                      .sum(-1)
-                      .mean()
-                      .item<double>();
-  kl_out = kl;
+  return (torch::log(std / old_std) +
+          (old_std.pow(2) + (old_means - means).pow(2)) / (2 * std.pow(2)) - 0.5)
+      .sum(-1)
+      .mean()
+      .item<double>();
+}
+
+void Ppo::adapt_learning_rate(double kl) {
   if (ppo_.schedule != LearningRateSchedule::kAdaptive) return;
   if (kl > 2 * ppo_.desired_kl) {
     set_learning_rate(std::max(1e-5, learning_rate_ / 1.5));
@@ -201,8 +204,7 @@ UpdateStats Ppo::optimize(const Rollout& r, torch::Generator& generator) {
 
       // policy: clipped surrogate on the probability ratio
       const auto means = policy_->actor->mean(obs_b);
-      double kl = 0;
-      adapt_learning_rate(old_means.index_select(0, index), r.action_std, means, kl);
+      const double local_kl = mean_kl(old_means.index_select(0, index), r.action_std, means);
       const auto log_probs = policy_->actor->log_prob(means, actions.index_select(0, index));
       const auto ratio = torch::exp(log_probs - old_log_probs.index_select(0, index));
       const auto surrogate =
@@ -222,6 +224,11 @@ UpdateStats Ppo::optimize(const Rollout& r, torch::Generator& generator) {
       require_finite(entropy_value, "the entropy", epoch, m);
       optimizer_.zero_grad();
       loss.backward();
+      // with ranks: one all-reduce of the gradients and the KL, so every rank takes one step
+      std::vector<double> shared{local_kl};
+      average_gradients(*collective_, policy_->parameters(), shared);
+      const double kl = shared[0];
+      adapt_learning_rate(kl);
       const double grad_norm =
           torch::nn::utils::clip_grad_norm_(policy_->parameters(), ppo_.max_grad_norm);
       require_finite(grad_norm, "the gradient norm", epoch, m);

@@ -7,6 +7,7 @@
 #include "dppo/algo/algorithm.h"
 #include "dppo/algo/ppo_config.h"
 #include "dppo/algo/rollout.h"
+#include "dppo/distributed/collective.h"
 #include "dppo/risk/distortion.h"
 
 namespace dppo {
@@ -14,9 +15,11 @@ namespace dppo {
 class Ppo final : public Algorithm {
  public:
   // A rollout of steps_per_env steps of num_envs envs per update; seed drives action noise,
-  // minibatch order and the SR(lambda) replacement draws.
+  // minibatch order and the SR(lambda) replacement draws. With ranks, gradients, the KL, the
+  // advantages' statistics and the observation normaliser are combined over them.
   Ppo(ActorCritic policy, const PpoConfig& ppo, const CriticConfig& critic, RiskMetric metric,
-      int64_t num_envs, int64_t steps_per_env, uint64_t seed);
+      int64_t num_envs, int64_t steps_per_env, uint64_t seed,
+      std::shared_ptr<Collective> collective = std::make_shared<Collective>());
 
   torch::Tensor act(const torch::Tensor& raw_obs) override;
   void process_env_step(const EnvStep& step) override;
@@ -24,6 +27,7 @@ class Ppo final : public Algorithm {
   ActorCritic& policy() override { return policy_; }
   void save(torch::serialize::OutputArchive& archive) const override;
   void load(torch::serialize::InputArchive& archive) override;
+  void reseed(uint64_t seed) override { generator_.set_current_seed(seed); }
 
   // The parts of update(), for tests and benchmarks:
   // risk value of critic outputs [..., K] under per-sample beta [...] -> [...];
@@ -39,8 +43,9 @@ class Ppo final : public Algorithm {
  private:
   torch::Tensor value_loss(const torch::Tensor& pred, const torch::Tensor& old_values,
                            const torch::Tensor& targets, torch::Generator& generator) const;
-  void adapt_learning_rate(const torch::Tensor& old_means, const torch::Tensor& old_std,
-                           const torch::Tensor& means, double& kl_out);
+  double mean_kl(const torch::Tensor& old_means, const torch::Tensor& old_std,
+                 const torch::Tensor& means) const;
+  void adapt_learning_rate(double kl);
 
   ActorCritic policy_;
   PpoConfig ppo_;
@@ -51,6 +56,7 @@ class Ppo final : public Algorithm {
   torch::Generator generator_;
   Rollout rollout_;
   int64_t step_ = 0;  // next row of the rollout
+  std::shared_ptr<Collective> collective_;
 };
 
 }  // namespace dppo

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "dppo/algo/value_losses.h"
+#include "dppo/distributed/data_parallel.h"
 #include "dppo/risk/distortion_tensor.h"
 
 namespace dppo {
@@ -63,7 +64,7 @@ SquashedSample sample_squashed(const torch::Tensor& mean, const torch::Tensor& l
 }
 
 Sac::Sac(ActorCritic policy, const SacConfig& sac, const CriticConfig& critic, RiskMetric metric,
-         uint64_t seed)
+         uint64_t seed, std::shared_ptr<Collective> collective)
     : policy_(std::move(policy)),
       sac_(sac),
       critic_(critic),
@@ -82,7 +83,8 @@ Sac::Sac(ActorCritic policy, const SacConfig& sac, const CriticConfig& critic, R
       generator_(at::make_generator<at::CPUGeneratorImpl>(seed)),
       replay_(sac.replay_size, policy_->shape().num_obs, policy_->shape().num_actions),
       refill_target_(
-          std::max<int64_t>(sac.batch_size, std::min(sac.learning_starts, sac.replay_size))) {
+          std::max<int64_t>(sac.batch_size, std::min(sac.learning_starts, sac.replay_size))),
+      collective_(std::move(collective)) {
   if (!policy_->shape().squashed()) throw std::invalid_argument("Sac needs a squashed policy");
   freeze(target1_);
   freeze(target2_);
@@ -110,7 +112,7 @@ torch::Tensor Sac::risk_value(const torch::Tensor& quantiles, const torch::Tenso
 torch::Tensor Sac::act(const torch::Tensor& raw_obs) {
   torch::NoGradGuard no_grad;
   complete_pending(raw_obs);
-  policy_->update_normalizer(raw_obs);
+  update_normalizer(*collective_, policy_, raw_obs);
   torch::Tensor actions;
   if (collected_ < sac_.learning_starts) {
     actions = 2 * torch::rand({raw_obs.size(0), policy_->shape().num_actions}, generator_) - 1;
@@ -166,6 +168,7 @@ double Sac::update_critics(const torch::Tensor& obs, const Transitions& batch,
   require_finite(value, "the critic loss");
   critic_optimizer_.zero_grad();
   loss.backward();
+  average_gradients(*collective_, parameters_of(policy_->critic, critic2_));
   clip_gradient(policy_->critic->parameters(), sac_.max_grad_norm, "the critic 1 gradient norm");
   clip_gradient(critic2_->parameters(), sac_.max_grad_norm, "the critic 2 gradient norm");
   critic_optimizer_.step();
@@ -185,6 +188,7 @@ Sac::ActorStep Sac::update_actor_and_alpha(const torch::Tensor& obs, const torch
   require_finite(out.actor_loss, "the actor loss");
   actor_optimizer_.zero_grad();
   actor_loss.backward();
+  average_gradients(*collective_, policy_->actor->parameters());
   clip_gradient(policy_->actor->parameters(), sac_.max_grad_norm, "the actor gradient norm");
   actor_optimizer_.step();
   // temperature: raised while the entropy is below its target, lowered while above
@@ -193,6 +197,7 @@ Sac::ActorStep Sac::update_actor_and_alpha(const torch::Tensor& obs, const torch
   if (sac_.alpha_learning_rate > 0) {
     alpha_optimizer_.zero_grad();
     alpha_loss.backward();
+    average_gradients(*collective_, {log_alpha_});
     alpha_optimizer_.step();
   }
   return out;

@@ -15,6 +15,7 @@
 #include "dppo/algo/ppo_config.h"
 #include "dppo/algo/replay_buffer.h"
 #include "dppo/algo/sac_config.h"
+#include "dppo/distributed/collective.h"
 #include "dppo/risk/distortion.h"
 
 namespace dppo {
@@ -32,9 +33,10 @@ class Sac final : public Algorithm {
  public:
   // policy: a squashed policy (shape.action_limit > 0) whose critic has 1 (SAC) or N (DSAC)
   // outputs; critic supplies the quantile Huber kappa; metric is DSAC's risk metric.
-  // (the replay buffer takes any number of envs per step)
+  // (the replay buffer takes any number of envs per step). With ranks, each keeps its own replay
+  // and the gradients of every step and the observation normaliser are combined over them.
   Sac(ActorCritic policy, const SacConfig& sac, const CriticConfig& critic, RiskMetric metric,
-      uint64_t seed);
+      uint64_t seed, std::shared_ptr<Collective> collective = std::make_shared<Collective>());
 
   torch::Tensor act(const torch::Tensor& raw_obs) override;
   void process_env_step(const EnvStep& step) override;
@@ -42,6 +44,7 @@ class Sac final : public Algorithm {
   ActorCritic& policy() override { return policy_; }
   void save(torch::serialize::OutputArchive& archive) const override;
   void load(torch::serialize::InputArchive& archive) override;
+  void reseed(uint64_t seed) override { generator_.set_current_seed(seed); }
   std::string summary() const override;
 
   // The parts of update(), for tests:
@@ -89,6 +92,7 @@ class Sac final : public Algorithm {
   Transitions pending_;
   torch::Tensor pending_ended_;
   bool has_pending_ = false;
+  std::shared_ptr<Collective> collective_;
 };
 
 }  // namespace dppo

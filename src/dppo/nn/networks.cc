@@ -38,11 +38,14 @@ EmpiricalNormalizerImpl::EmpiricalNormalizerImpl(int64_t size, double epsilon) :
 
 void EmpiricalNormalizerImpl::update(const torch::Tensor& batch) {
   torch::NoGradGuard no_grad;
-  const int64_t n = batch.size(0);
+  merge(batch.size(0), batch.mean(0), batch.var(0, /*unbiased=*/false));
+}
+
+void EmpiricalNormalizerImpl::merge(int64_t n, const torch::Tensor& batch_mean,
+                                    const torch::Tensor& batch_var) {
+  torch::NoGradGuard no_grad;
   const int64_t total = count() + n;
   const double weight = static_cast<double>(n) / static_cast<double>(total);
-  const auto batch_mean = batch.mean(0);
-  const auto batch_var = batch.var(0, /*unbiased=*/false);
   const auto delta = batch_mean - mean_;
   // merged mean and (population) variance of the old samples and the batch
   mean_.add_(delta * weight);

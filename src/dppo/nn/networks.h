@@ -19,6 +19,8 @@ class EmpiricalNormalizerImpl : public torch::nn::Module {
  public:
   explicit EmpiricalNormalizerImpl(int64_t size, double epsilon = 1e-2);
   void update(const torch::Tensor& batch);  // batch [B, size]
+  // the statistics of n more samples of mean `batch_mean` and population variance `batch_var`
+  void merge(int64_t n, const torch::Tensor& batch_mean, const torch::Tensor& batch_var);
   torch::Tensor forward(const torch::Tensor& x) const;
   const torch::Tensor& mean() const { return mean_; }
   const torch::Tensor& var() const { return var_; }

@@ -60,11 +60,15 @@ auto reading(const std::filesystem::path& path, Read&& read) {
 
 // Checkpoints are sealed (util/files.h): a damaged file is rejected before LibTorch parses any
 // of it. Files written before seals existed (a bare LibTorch zip) still load, unverified.
-void open_archive(torch::serialize::InputArchive& archive, const std::filesystem::path& path) {
+std::string read_checkpoint_file(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) {
     throw std::runtime_error(path.string() + ": checkpoint not found");
   }
-  std::string bytes = read_regular_file(path);
+  return read_regular_file(path);
+}
+
+void open_archive(torch::serialize::InputArchive& archive, std::string bytes,
+                  const std::filesystem::path& path) {
   if (is_sealed(bytes)) {
     bytes = unseal(bytes, path);
   } else if (bytes.rfind("PK", 0) == 0) {
@@ -137,8 +141,13 @@ void save_checkpoint(const std::filesystem::path& path, const TrainConfig& confi
 }
 
 TrainingState restore_checkpoint(const std::filesystem::path& path, Algorithm& algorithm) {
+  return restore_checkpoint(read_checkpoint_file(path), path, algorithm);
+}
+
+TrainingState restore_checkpoint(const std::string& bytes, const std::filesystem::path& path,
+                                 Algorithm& algorithm) {
   torch::serialize::InputArchive archive;
-  open_archive(archive, path);
+  open_archive(archive, bytes, path);
   return reading(path, [&] {
     const PolicyShape saved = read_shape(archive);
     const PolicyShape& current = algorithm.policy()->shape();
@@ -154,7 +163,7 @@ TrainingState restore_checkpoint(const std::filesystem::path& path, Algorithm& a
 
 LoadedPolicy load_policy(const std::filesystem::path& path) {
   torch::serialize::InputArchive archive;
-  open_archive(archive, path);
+  open_archive(archive, read_checkpoint_file(path), path);
   return reading(path, [&] {
     LoadedPolicy loaded;
     loaded.config = read_config(archive, path);

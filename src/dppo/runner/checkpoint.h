@@ -29,6 +29,10 @@ void save_checkpoint(const std::filesystem::path& path, const TrainConfig& confi
 
 // Restores the algorithm in place; returns the runner's saved state.
 TrainingState restore_checkpoint(const std::filesystem::path& path, Algorithm& algorithm);
+// The same from the bytes of a checkpoint file (as read_regular_file gives them; another rank
+// may have read them); `path` names it in errors.
+TrainingState restore_checkpoint(const std::string& bytes, const std::filesystem::path& path,
+                                 Algorithm& algorithm);
 
 // A policy rebuilt from a checkpoint alone, with the config it was trained with.
 struct LoadedPolicy {

@@ -10,6 +10,7 @@
 
 #include "dppo/algo/make_algorithm.h"
 #include "dppo/config/config_file.h"
+#include "dppo/distributed/data_parallel.h"
 #include "dppo/runner/checkpoint.h"
 #include "dppo/runner/env_tensors.h"
 #include "dppo/runner/metrics_log.h"
@@ -24,18 +25,63 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The episodes that ended on every rank in one summary.
+EpisodeSummary over_ranks(Collective& collective, EpisodeSummary s) {
+  if (collective.alone()) return s;
+  const double n = static_cast<double>(s.episodes);
+  std::vector<double> sums{n, s.mean_return * n, s.mean_length * n, s.termination_rate * n};
+  for (double m : s.metrics) sums.push_back(m * n);
+  auto t = torch::tensor(sums, torch::kFloat64);
+  collective.sum({t});
+  const double total = t[0].item<double>();
+  const auto mean = [&](int64_t i) { return total > 0 ? t[i].item<double>() / total : 0.0; };
+  s.episodes = static_cast<int64_t>(total);
+  s.mean_return = mean(1);
+  s.mean_length = mean(2);
+  s.termination_rate = mean(3);
+  for (size_t m = 0; m < s.metrics.size(); ++m) s.metrics[m] = mean(4 + m);
+  return s;
+}
+
+// An update's statistics averaged over the ranks (each rank's losses are over its own samples).
+UpdateStats over_ranks(Collective& collective, UpdateStats stats) {
+  if (collective.alone() || stats.empty()) return stats;
+  std::vector<double> values;
+  for (const auto& entry : stats) values.push_back(entry.second);
+  auto t = torch::tensor(values, torch::kFloat64);
+  collective.sum({t});
+  for (size_t i = 0; i < stats.size(); ++i) {
+    stats[i].second = t[i].item<double>() / collective.size();
+  }
+  return stats;
+}
+
 class Loop {
  public:
   Loop(const TrainConfig& config, const TrainOptions& options)
       : config_(config),
         options_(options),
+        collective_(options.collective ? options.collective : std::make_shared<Collective>()),
+        leader_(collective_->rank() == 0),
         env_(make_task(config, {}, config.env.num_envs)),
-        algorithm_(make_algorithm(config, env_->spec(), env_->num_envs())) {}
+        algorithm_(make_algorithm(config, env_->spec(), env_->num_envs(), collective_)) {}
 
   TrainResult run();
 
  private:
-  bool stopping() const { return options_.stop_requested && options_.stop_requested->load(); }
+  // a stop asked of any rank stops every rank at the same step
+  bool stopping() const {
+    return collective_->any(options_.stop_requested && options_.stop_requested->load());
+  }
+  void open_run_directory();
+  void restore();
+  // every rank's samples per iteration
+  int64_t samples_per_iteration() const {
+    return int64_t{config_.runner.steps_per_env} * env_->num_envs() * collective_->size();
+  }
+  void check_ranks_agree(const std::string& when) {
+    require_identical(*collective_, fingerprint(*algorithm_->policy()), "the parameters " + when);
+  }
   bool collect(std::vector<EpisodeRecord>& episodes);
   torch::Tensor observations() const {
     return view_rows(env_->obs(), env_->num_envs(), env_->spec().num_obs);
@@ -47,6 +93,8 @@ class Loop {
 
   TrainConfig config_;
   TrainOptions options_;
+  std::shared_ptr<Collective> collective_;
+  bool leader_;  // rank 0: the one that writes
   std::unique_ptr<VecEnv> env_;
   std::unique_ptr<Algorithm> algorithm_;
   std::optional<MetricsLog> log_;  // opened once the resumed iteration is known
@@ -91,14 +139,13 @@ void Loop::save(const std::filesystem::path& path) {
   save_checkpoint(path, config_, *algorithm_, state_);
 }
 
-TrainResult Loop::run() {
-  const RunDirLock lock(options_.run_dir);
+// Rank 0's run directory: locked, cleared of interrupted writes, its logs cut back to the
+// checkpoint resumed from.
+void Loop::open_run_directory() {
   // temporary files of writes a kill interrupted (the run directory is locked: none is live)
   for (const auto& entry : std::filesystem::directory_iterator(options_.run_dir)) {
     if (entry.path().extension() == ".tmp") std::filesystem::remove(entry.path());
   }
-  const auto latest = options_.run_dir / "latest.pt";
-  if (options_.resume) state_ = restore_checkpoint(latest, *algorithm_);
   write_file_atomically(options_.run_dir / "config.toml", to_toml(config_));
   // each iteration's metrics row is written before its checkpoint: rows a kill left beyond the
   // checkpoint are dropped, so the log holds iterations 1..k exactly once
@@ -109,15 +156,35 @@ TrainResult Loop::run() {
   }
   log_.emplace(metrics, options_.resume);
   if (config_.runner.tensorboard) tensorboard_.emplace(options_.run_dir);
-  // a resumed run starts fresh episodes, seeded by where it resumes
+}
+
+// Rank 0 reads latest.pt and every rank restores from its bytes; ranks > 0 then draw their own
+// random streams.
+void Loop::restore() {
+  const auto latest = options_.run_dir / "latest.pt";
+  const std::string bytes = collective_->broadcast(leader_ ? read_regular_file(latest) : "");
+  state_ = restore_checkpoint(bytes, latest, *algorithm_);
+  if (!leader_) {
+    algorithm_->reseed(rank_seed(mix_seed(config_.seed, state_.iteration), collective_->rank()));
+  }
+}
+
+TrainResult Loop::run() {
+  std::optional<RunDirLock> lock;
+  if (leader_) lock.emplace(options_.run_dir);
+  const auto latest = options_.run_dir / "latest.pt";
+  if (options_.resume) restore();
+  if (leader_) open_run_directory();
+  check_ranks_agree("at the start");
+  // a resumed run starts fresh episodes, seeded by where it resumes (every rank its own); every
+  // rank continues rank 0's curriculum
   if (options_.resume && !state_.env_state.empty()) {
     env_->restore_curriculum_state(state_.env_state);
   }
-  env_->reset(mix_seed(config_.seed, state_.iteration));
-  env_->set_trained_steps(state_.total_steps / env_->num_envs());
-  if (const auto summary = algorithm_->summary(); options_.print_progress && !summary.empty()) {
-    std::printf("%s\n", summary.c_str());
-  }
+  env_->reset(rank_seed(mix_seed(config_.seed, state_.iteration), collective_->rank()));
+  env_->set_trained_steps(state_.total_steps / (env_->num_envs() * collective_->size()));
+  const auto summary = algorithm_->summary();
+  if (leader_ && options_.print_progress && !summary.empty()) std::printf("%s\n", summary.c_str());
   TrainResult result;
   while (state_.iteration < config_.runner.iterations) {
     const auto start = Clock::now();
@@ -130,16 +197,17 @@ TrainResult Loop::run() {
     const UpdateStats stats = update();
     const auto end = Clock::now();
     ++state_.iteration;
-    state_.total_steps += int64_t{config_.runner.steps_per_env} * env_->num_envs();
+    check_ranks_agree("after iteration " + std::to_string(state_.iteration));
+    state_.total_steps += samples_per_iteration();
     const double seconds = std::chrono::duration<double>(end - start).count();
     state_.elapsed_seconds += seconds;
     report(episodes, stats, seconds, std::chrono::duration<double>(end - update_start).count());
     // the numbered checkpoint before latest.pt: a kill between them repeats the iteration
     const bool last = state_.iteration == config_.runner.iterations;
-    if (state_.iteration % config_.runner.save_interval == 0 || last) {
+    if (leader_ && (state_.iteration % config_.runner.save_interval == 0 || last)) {
       save(options_.run_dir / ("checkpoint_" + std::to_string(state_.iteration) + ".pt"));
     }
-    save(latest);
+    if (leader_) save(latest);
     if (stopping()) {
       result.interrupted = true;
       break;
@@ -147,18 +215,21 @@ TrainResult Loop::run() {
   }
   result.iterations = state_.iteration;
   result.mean_return = last_mean_return_;
+  result.fingerprint = fingerprint(*algorithm_->policy());
+  collective_->barrier();  // no rank leaves while another still needs it
   return result;
 }
 
 void Loop::report(const std::vector<EpisodeRecord>& episodes, const UpdateStats& stats,
                   double iteration_seconds, double update_seconds) {
-  const EpisodeSummary summary = summarize(episodes, env_->spec().episode_metrics.size());
+  const EpisodeSummary summary =
+      over_ranks(*collective_, summarize(episodes, env_->spec().episode_metrics.size()));
+  const UpdateStats mean_stats = over_ranks(*collective_, stats);
   if (summary.episodes > 0) last_mean_return_ = summary.mean_return;
+  if (!leader_) return;
   // an iteration in which no episode ended has no episode statistics (null in metrics.jsonl)
   const auto seen = [&](double value) { return summary.episodes > 0 ? value : std::nan(""); };
-  const auto samples =
-      static_cast<double>(int64_t{config_.runner.steps_per_env} * env_->num_envs());
-  const double steps_per_second = samples / iteration_seconds;
+  const double steps_per_second = samples_per_iteration() / iteration_seconds;
   MetricsRow row;
   row.add("iteration", state_.iteration)
       .add("total_steps", state_.total_steps)
@@ -169,7 +240,7 @@ void Loop::report(const std::vector<EpisodeRecord>& episodes, const UpdateStats&
       .add("mean_return", seen(summary.mean_return))
       .add("mean_length", seen(summary.mean_length))
       .add("termination_rate", seen(summary.termination_rate));
-  for (const auto& [name, value] : stats) row.add(name, value);
+  for (const auto& [name, value] : mean_stats) row.add(name, value);
   const auto& names = env_->spec().episode_metrics;
   for (size_t m = 0; m < names.size(); ++m) {
     row.add("episode/" + names[m], seen(summary.metrics[m]));
@@ -188,7 +259,7 @@ void Loop::report(const std::vector<EpisodeRecord>& episodes, const UpdateStats&
               seen(summary.mean_return), seen(summary.mean_length));
   for (const char* name : {"value_loss", "surrogate_loss", "critic_loss", "actor_loss", "entropy",
                            "learning_rate", "alpha"}) {
-    const double value = stat(stats, name);
+    const double value = stat(mean_stats, name);
     if (!std::isnan(value)) std::printf(" | %s %.4g", name, value);
   }
   std::printf(" | ETA %s\n", format_duration(eta).c_str());
