@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "dppo/runtime/policy_runtime.h"
@@ -39,10 +40,9 @@ std::vector<uint8_t> random_policy_file(const std::vector<uint32_t>& widths) {
   return bytes;
 }
 
-}  // namespace
-
-int main() {
-  auto policy = dppo::runtime::Policy::from_bytes(random_policy_file({236, 512, 256, 128, 12}));
+// act() latency with `kernel`: 20,000 calls, the first 1,000 a warm-up.
+void time_kernel(dppo::runtime::Policy& policy, dppo::runtime::Kernel kernel, const char* name) {
+  policy.use_kernel(kernel);
   std::vector<float> obs(policy.num_inputs(), 0.1f), action(policy.num_actions());
   std::vector<double> micros;
   for (int i = 0; i < 20000; ++i) {
@@ -53,12 +53,24 @@ int main() {
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
             .count());
   }
-  micros.erase(micros.begin(), micros.begin() + 1000);  // warm-up
+  micros.erase(micros.begin(), micros.begin() + 1000);
   std::sort(micros.begin(), micros.end());
+  const auto at = [&](double q) { return micros[static_cast<size_t>(q * (micros.size() - 1))]; };
+  std::printf("  %-9s median %6.1f us, p90 %6.1f, p99 %6.1f, max %7.1f (action[0] = %f)\n", name,
+              at(0.5), at(0.9), at(0.99), micros.back(), action[0]);
+}
+
+}  // namespace
+
+int main() {
+  using dppo::runtime::Kernel;
+  auto policy = dppo::runtime::Policy::from_bytes(random_policy_file({236, 512, 256, 128, 12}));
   std::printf(
-      "runtime act() [236 -> 512 -> 256 -> 128 -> 12], %zu calls: median %.1f us, p99 "
-      "%.1f us, max %.1f us (action[0] = %f)\n",
-      micros.size(), micros[micros.size() / 2], micros[micros.size() * 99 / 100], micros.back(),
-      action[0]);
+      "runtime act() [236 -> 512 -> 256 -> 128 -> 12], ELU, 19,000 timed calls per kernel\n");
+  const std::pair<Kernel, const char*> kernels[] = {
+      {Kernel::kPortable, "portable"}, {Kernel::kAvx2, "avx2"}, {Kernel::kAvx512, "avx512"}};
+  for (const auto& [kernel, name] : kernels) {
+    if (dppo::runtime::cpu_runs(kernel)) time_kernel(policy, kernel, name);
+  }
   return 0;
 }

@@ -41,7 +41,8 @@ LoadedPolicy random_policy(const std::string& activation,
   TrainConfig config;
   config.algorithm = algorithm;
   config.policy.activation = activation;
-  config.policy.actor_hidden = {32, 16};
+  config.policy.actor_hidden = {37,
+                                16};  // the runtime's kernels: full vectors, tails, 4-row blocks
   config.policy.critic_hidden = {24};
   config.critic.num_quantiles = kQuantiles;
   config.sac.action_limit = 2.5;
@@ -106,15 +107,27 @@ std::map<std::string, torch::Tensor> run_evaluator(const std::string& program,
   return outputs;
 }
 
-// The dependency-free runtime's actions for the inputs, one row at a time.
-torch::Tensor runtime_actions(const fs::path& file, const Inputs& in) {
+// The dependency-free runtime's actions for the inputs, one row at a time, with `kernel`.
+torch::Tensor runtime_actions(const fs::path& file, const Inputs& in, runtime::Kernel kernel) {
   auto policy = runtime::Policy::load(file.string());
+  policy.use_kernel(kernel);
   auto actions = torch::empty({kRows, kActions});
   for (int64_t r = 0; r < kRows; ++r) {
     const auto row = in.obs[r].contiguous();
     policy.act(row.data_ptr<float>(), in.beta[r][0].item<float>(), actions[r].data_ptr<float>());
   }
   return actions;
+}
+
+// The runtime's actions with every kernel this CPU runs (the portable one at least) are the
+// reference's.
+void expect_runtime_close(const fs::path& file, const Inputs& in, const torch::Tensor& reference) {
+  using runtime::Kernel;
+  for (const Kernel kernel : {Kernel::kPortable, Kernel::kAvx2, Kernel::kAvx512}) {
+    if (!runtime::cpu_runs(kernel)) continue;
+    expect_close(runtime_actions(file, in, kernel), reference,
+                 "runtime action, kernel " + std::to_string(static_cast<int>(kernel)));
+  }
 }
 
 class ExportParity : public testing::TestWithParam<std::string> {};
@@ -151,7 +164,7 @@ TEST_P(ExportParity, LibTorchTorchScriptOnnxAndRuntimeAgree) {
 
   // the dependency-free runtime
   ASSERT_EQ(runtime::Policy::load(rt.string()).num_inputs(), kObs - 1);
-  expect_close(runtime_actions(rt, in), reference, "runtime action");
+  expect_runtime_close(rt, in, reference);
 
   // ONNX: the checker accepts the file, and onnxruntime computes the same outputs
   onnx::ModelProto model;
@@ -193,7 +206,7 @@ TEST(ExportSquashed, DsacActorAgreesInLibTorchTorchScriptOnnxAndRuntime) {
   EXPECT_GT(reference.abs().max().item<double>(), 0.5);  // not all near 0: the tanh is exercised
   expect_close(torch::jit::load(ts.string()).forward({in.obs, in.beta}).toTensor(), reference,
                "torchscript action");
-  expect_close(runtime_actions(rt, in), reference, "runtime action");
+  expect_runtime_close(rt, in, reference);
   const auto onnx =
       run_evaluator("NODE_PATH=" DPPO_SOURCE_DIR "/.deps/node/node_modules node " DPPO_SOURCE_DIR
                     "/tests/onnx_eval.js",

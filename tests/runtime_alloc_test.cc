@@ -41,18 +41,28 @@ std::vector<uint8_t> small_policy_file() {
   return bytes;
 }
 
-TEST(RuntimeAllocation, ActAllocatesNothing) {
+TEST(RuntimeAllocation, ActAllocatesNothingWithAnyKernel) {
   auto policy = runtime::Policy::from_bytes(small_policy_file());
-  float obs[2] = {1.0f, -2.0f}, action[2];
-  g_allocations = 0;
-  g_counting = true;
-  for (int i = 0; i < 100; ++i) policy.act(obs, 0.25f, action);
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
-  // hand computation: x = [1, 0.25, -2]; hidden = elu(0.5 * (-0.75) + 0.5) = 0.125 each;
-  // action = 0.5 * 4 * 0.125 + 0.5 = 0.75
-  EXPECT_FLOAT_EQ(action[0], 0.75f);
-  EXPECT_FLOAT_EQ(action[1], 0.75f);
+  EXPECT_EQ(policy.kernel(), runtime::best_kernel());
+  using runtime::Kernel;
+  for (const Kernel kernel : {Kernel::kPortable, Kernel::kAvx2, Kernel::kAvx512}) {
+    if (!runtime::cpu_runs(kernel)) {
+      EXPECT_THROW(policy.use_kernel(kernel), std::invalid_argument);
+      continue;
+    }
+    SCOPED_TRACE(static_cast<int>(kernel));
+    policy.use_kernel(kernel);
+    float obs[2] = {1.0f, -2.0f}, action[2];
+    g_allocations = 0;
+    g_counting = true;
+    for (int i = 0; i < 100; ++i) policy.act(obs, 0.25f, action);
+    g_counting = false;
+    EXPECT_EQ(g_allocations.load(), 0);
+    // hand computation: x = [1, 0.25, -2]; hidden = elu(0.5 * (-0.75) + 0.5) = 0.125 each;
+    // action = 0.5 * 4 * 0.125 + 0.5 = 0.75
+    EXPECT_FLOAT_EQ(action[0], 0.75f);
+    EXPECT_FLOAT_EQ(action[1], 0.75f);
+  }
 }
 
 }  // namespace

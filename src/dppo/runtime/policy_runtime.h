@@ -28,6 +28,10 @@
 #include <string>
 #include <vector>
 
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace dppo::runtime {
 
 inline constexpr char kMagic[8] = {'D', 'P', 'P', 'O', 'P', 'O', 'L', '\0'};
@@ -41,6 +45,196 @@ inline uint32_t fnv1a(const uint8_t* data, size_t size) {
   uint32_t hash = 2166136261u;
   for (size_t i = 0; i < size; ++i) hash = (hash ^ data[i]) * 16777619u;
   return hash;
+}
+
+// The dense layers: y[o] = bias[o] + sum_i w[o * in + i] * x[i] for o < n (w row-major, n x in).
+// The fastest kernel the CPU runs is picked at load (AVX-512, AVX2 + FMA, or portable C++): no
+// compiler flag is needed from the user's build. The vector kernels sum in another order (and
+// with FMA), so they differ from the portable one by float rounding (tests: within 1e-5).
+enum class Kernel { kPortable, kAvx2, kAvx512 };
+
+namespace detail {
+
+using DenseFn = void (*)(const float* w, const float* bias, const float* x, uint32_t in, uint32_t n,
+                         float* y);
+
+// eight independent partial sums, so that the compiler can keep them in one vector register
+inline float dot_portable(const float* a, const float* b, uint32_t n) {
+  float partial[8] = {};
+  uint32_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    for (int k = 0; k < 8; ++k) partial[k] += a[i + k] * b[i + k];
+  }
+  float sum = 0.f;
+  for (; i < n; ++i) sum += a[i] * b[i];
+  for (float p : partial) sum += p;
+  return sum;
+}
+
+inline void dense_portable(const float* w, const float* bias, const float* x, uint32_t in,
+                           uint32_t n, float* y) {
+  for (uint32_t o = 0; o < n; ++o) y[o] = bias[o] + dot_portable(w + size_t{o} * in, x, in);
+}
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#define DPPO_RUNTIME_X86 1
+
+__attribute__((target("avx2,fma"))) inline float sum8(__m256 v) {
+  const __m128 four = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
+  const __m128 two = _mm_add_ps(four, _mm_movehl_ps(four, four));
+  return _mm_cvtss_f32(_mm_add_ss(two, _mm_shuffle_ps(two, two, 1)));
+}
+
+// Four rows at a time share each load of x; the last partial vector is a masked load.
+__attribute__((target("avx2,fma"))) inline void dense_avx2(const float* w, const float* bias,
+                                                           const float* x, uint32_t in, uint32_t n,
+                                                           float* y) {
+  const uint32_t full = in / 8 * 8, rest = in - full;
+  alignas(32) int32_t lanes[8];
+  for (uint32_t k = 0; k < 8; ++k) lanes[k] = k < rest ? -1 : 0;
+  const __m256i mask = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes));
+  uint32_t o = 0;
+  for (; o + 4 <= n; o += 4) {
+    const float* r = w + size_t{o} * in;
+    __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0;
+    for (uint32_t i = 0; i < full; i += 8) {
+      const __m256 v = _mm256_loadu_ps(x + i);
+      a0 = _mm256_fmadd_ps(_mm256_loadu_ps(r + i), v, a0);
+      a1 = _mm256_fmadd_ps(_mm256_loadu_ps(r + in + i), v, a1);
+      a2 = _mm256_fmadd_ps(_mm256_loadu_ps(r + 2 * in + i), v, a2);
+      a3 = _mm256_fmadd_ps(_mm256_loadu_ps(r + 3 * in + i), v, a3);
+    }
+    if (rest) {
+      const __m256 v = _mm256_maskload_ps(x + full, mask);
+      a0 = _mm256_fmadd_ps(_mm256_maskload_ps(r + full, mask), v, a0);
+      a1 = _mm256_fmadd_ps(_mm256_maskload_ps(r + in + full, mask), v, a1);
+      a2 = _mm256_fmadd_ps(_mm256_maskload_ps(r + 2 * in + full, mask), v, a2);
+      a3 = _mm256_fmadd_ps(_mm256_maskload_ps(r + 3 * in + full, mask), v, a3);
+    }
+    y[o] = bias[o] + sum8(a0);
+    y[o + 1] = bias[o + 1] + sum8(a1);
+    y[o + 2] = bias[o + 2] + sum8(a2);
+    y[o + 3] = bias[o + 3] + sum8(a3);
+  }
+  for (; o < n; ++o) {
+    const float* r = w + size_t{o} * in;
+    __m256 a = _mm256_setzero_ps();
+    for (uint32_t i = 0; i < full; i += 8) {
+      a = _mm256_fmadd_ps(_mm256_loadu_ps(r + i), _mm256_loadu_ps(x + i), a);
+    }
+    if (rest) {
+      a = _mm256_fmadd_ps(_mm256_maskload_ps(r + full, mask), _mm256_maskload_ps(x + full, mask),
+                          a);
+    }
+    y[o] = bias[o] + sum8(a);
+  }
+}
+
+// ELU in place with a vector exp (Cephes' expf polynomial after x = n ln 2 + r; relative error
+// ~1e-7): std::expm1 on every negative input was a fifth of an action's time.
+__attribute__((target("avx2,fma"))) inline __m256 exp_avx2(__m256 x) {
+  x = _mm256_max_ps(_mm256_set1_ps(-87.f), x);  // max returns its second operand for NaN
+  const __m256 n = _mm256_round_ps(_mm256_mul_ps(x, _mm256_set1_ps(1.44269504f)),
+                                   _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+  __m256 r = _mm256_fnmadd_ps(n, _mm256_set1_ps(0.693359375f), x);
+  r = _mm256_fnmadd_ps(n, _mm256_set1_ps(-2.12194440e-4f), r);
+  __m256 p = _mm256_set1_ps(1.9875691500e-4f);
+  for (const float c :
+       {1.3981999507e-3f, 8.3334519073e-3f, 4.1665795894e-2f, 1.6666665459e-1f, 5.0000001201e-1f}) {
+    p = _mm256_fmadd_ps(p, r, _mm256_set1_ps(c));
+  }
+  p = _mm256_fmadd_ps(_mm256_mul_ps(p, r), r, _mm256_add_ps(r, _mm256_set1_ps(1.f)));
+  const __m256i bits =
+      _mm256_slli_epi32(_mm256_add_epi32(_mm256_cvtps_epi32(n), _mm256_set1_epi32(127)), 23);
+  return _mm256_mul_ps(p, _mm256_castsi256_ps(bits));
+}
+
+__attribute__((target("avx2,fma"))) inline void elu_avx2(float* y, uint32_t n) {
+  uint32_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const __m256 v = _mm256_loadu_ps(y + i);
+    const __m256 negative = _mm256_sub_ps(exp_avx2(v), _mm256_set1_ps(1.f));
+    _mm256_storeu_ps(
+        y + i, _mm256_blendv_ps(negative, v, _mm256_cmp_ps(v, _mm256_setzero_ps(), _CMP_GT_OQ)));
+  }
+  for (; i < n; ++i) y[i] = y[i] > 0 ? y[i] : std::expm1(y[i]);
+}
+
+__attribute__((target("avx512f"))) inline void dense_avx512(const float* w, const float* bias,
+                                                            const float* x, uint32_t in, uint32_t n,
+                                                            float* y) {
+  const uint32_t full = in / 16 * 16;
+  const __mmask16 mask = static_cast<__mmask16>((1u << (in - full)) - 1);
+  uint32_t o = 0;
+  for (; o + 4 <= n; o += 4) {
+    const float* r = w + size_t{o} * in;
+    __m512 a0 = _mm512_setzero_ps(), a1 = a0, a2 = a0, a3 = a0;
+    for (uint32_t i = 0; i < full; i += 16) {
+      const __m512 v = _mm512_loadu_ps(x + i);
+      a0 = _mm512_fmadd_ps(_mm512_loadu_ps(r + i), v, a0);
+      a1 = _mm512_fmadd_ps(_mm512_loadu_ps(r + in + i), v, a1);
+      a2 = _mm512_fmadd_ps(_mm512_loadu_ps(r + 2 * in + i), v, a2);
+      a3 = _mm512_fmadd_ps(_mm512_loadu_ps(r + 3 * in + i), v, a3);
+    }
+    if (mask) {
+      const __m512 v = _mm512_maskz_loadu_ps(mask, x + full);
+      a0 = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(mask, r + full), v, a0);
+      a1 = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(mask, r + in + full), v, a1);
+      a2 = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(mask, r + 2 * in + full), v, a2);
+      a3 = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(mask, r + 3 * in + full), v, a3);
+    }
+    y[o] = bias[o] + _mm512_reduce_add_ps(a0);
+    y[o + 1] = bias[o + 1] + _mm512_reduce_add_ps(a1);
+    y[o + 2] = bias[o + 2] + _mm512_reduce_add_ps(a2);
+    y[o + 3] = bias[o + 3] + _mm512_reduce_add_ps(a3);
+  }
+  for (; o < n; ++o) {
+    const float* r = w + size_t{o} * in;
+    __m512 a = _mm512_setzero_ps();
+    for (uint32_t i = 0; i < full; i += 16) {
+      a = _mm512_fmadd_ps(_mm512_loadu_ps(r + i), _mm512_loadu_ps(x + i), a);
+    }
+    if (mask) {
+      a = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(mask, r + full),
+                          _mm512_maskz_loadu_ps(mask, x + full), a);
+    }
+    y[o] = bias[o] + _mm512_reduce_add_ps(a);
+  }
+}
+#endif
+
+inline bool cpu_runs(Kernel kernel) {
+  if (kernel == Kernel::kPortable) return true;
+#ifdef DPPO_RUNTIME_X86
+  __builtin_cpu_init();
+  if (kernel == Kernel::kAvx2) {
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  }
+  return __builtin_cpu_supports("avx512f");
+#else
+  return false;
+#endif
+}
+
+inline DenseFn dense_kernel(Kernel kernel) {
+#ifdef DPPO_RUNTIME_X86
+  if (kernel == Kernel::kAvx512) return dense_avx512;
+  if (kernel == Kernel::kAvx2) return dense_avx2;
+#endif
+  return dense_portable;
+}
+
+}  // namespace detail
+
+// Whether this CPU (and this build's compiler) runs `kernel`.
+inline bool cpu_runs(Kernel kernel) { return detail::cpu_runs(kernel); }
+
+// The fastest kernel this CPU runs.
+inline Kernel best_kernel() {
+  for (Kernel k : {Kernel::kAvx512, Kernel::kAvx2}) {
+    if (cpu_runs(k)) return k;
+  }
+  return Kernel::kPortable;
 }
 
 class Policy {
@@ -71,6 +265,15 @@ class Policy {
   // Observations the caller passes: all but beta, in training order.
   uint32_t num_inputs() const { return num_obs() - 1; }
 
+  // The dense-layer kernel act() uses: best_kernel() from the load on; another one the CPU runs
+  // may be chosen (tests, benchmarks). Throws std::invalid_argument for one it does not run.
+  Kernel kernel() const { return kernel_; }
+  void use_kernel(Kernel kernel) {
+    if (!cpu_runs(kernel)) throw std::invalid_argument("this CPU does not run that kernel");
+    kernel_ = kernel;
+    dense_ = detail::dense_kernel(kernel);
+  }
+
   // Deterministic action for `obs` (num_inputs() values, beta left out) at risk parameter `beta`.
   // Writes num_actions() values; no allocation.
   void act(const float* obs, float beta, float* action) {
@@ -85,10 +288,8 @@ class Policy {
     for (size_t l = 0; l < layers; ++l) {
       const uint32_t in = widths_[l], n = widths_[l + 1];
       const float* bias = w + static_cast<size_t>(n) * in;
-      for (uint32_t o = 0; o < n; ++o) {
-        const float sum = bias[o] + dot(w + static_cast<size_t>(o) * in, x, in);
-        out[o] = l + 1 < layers ? activate(sum) : sum;
-      }
+      dense_(w, bias, x, in, n, out);
+      if (l + 1 < layers) activate(out, n);
       w = bias + n;
       std::swap(x, out);
     }
@@ -181,17 +382,13 @@ class Policy {
     }
   };
 
-  // eight independent partial sums, so that the compiler can keep them in one vector register
-  static float dot(const float* a, const float* b, uint32_t n) {
-    float partial[8] = {};
-    uint32_t i = 0;
-    for (; i + 8 <= n; i += 8) {
-      for (int k = 0; k < 8; ++k) partial[k] += a[i + k] * b[i + k];
+  void activate(float* y, uint32_t n) const {
+#ifdef DPPO_RUNTIME_X86
+    if (activation_ == Activation::kElu && kernel_ != Kernel::kPortable) {
+      return detail::elu_avx2(y, n);  // AVX-512 CPUs run AVX2 too
     }
-    float sum = 0.f;
-    for (; i < n; ++i) sum += a[i] * b[i];
-    for (float p : partial) sum += p;
-    return sum;
+#endif
+    for (uint32_t i = 0; i < n; ++i) y[i] = activate(y[i]);
   }
 
   float activate(float x) const {
@@ -223,6 +420,8 @@ class Policy {
 
   std::vector<float> mean_, scale_, params_;
   std::vector<float> a_, b_;  // ping-pong activations, sized once
+  Kernel kernel_ = best_kernel();
+  detail::DenseFn dense_ = detail::dense_kernel(kernel_);
 };
 
 }  // namespace dppo::runtime
