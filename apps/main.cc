@@ -2,6 +2,7 @@
 #include <torch/torch.h>
 
 #include "commands.h"
+#include "dppo/util/allocator.h"
 #include "dppo/util/openblas.h"
 
 // SIGINT and SIGTERM keep their default action (end the process at once) in every command but
@@ -9,6 +10,7 @@
 // written atomically, so ending them mid-way loses nothing.
 int main(int argc, char** argv) {
   dppo::ensure_openblas_coretype(argv);
+  dppo::keep_freed_memory_for_reuse();
 
   CLI::App app{
       "dppo: train, evaluate and deploy risk-aware policies with Distributional PPO.\n"

@@ -12,6 +12,7 @@
 #include "dppo/algo/sac.h"
 #include "dppo/algo/value_losses.h"
 #include "dppo/config/train_config.h"
+#include "dppo/util/allocator.h"
 #include "dppo/util/openblas.h"
 
 namespace dppo {
@@ -53,6 +54,7 @@ void BM_Update(benchmark::State& state, const std::string& critic, const std::st
   Rollout rollout = random_rollout(shape);
   auto generator = at::make_generator<at::CPUGeneratorImpl>(1);
   ppo.compute_targets(rollout, generator);
+  ppo.optimize(rollout, generator);  // warm-up: first touch of the buffers, the threads' start
   for (auto _ : state) ppo.optimize(rollout, generator);
   state.counters["samples_per_s"] = benchmark::Counter(
       static_cast<double>(kEnvs * kSteps * config.ppo.epochs), benchmark::Counter::kIsRate);
@@ -126,12 +128,21 @@ BENCHMARK_CAPTURE(BM_SacGradientStep, sac, "sac")->Unit(benchmark::kMillisecond)
 BENCHMARK_CAPTURE(BM_SacGradientStep, dsac, "dsac")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_QuantileHuber)->Arg(1)->Arg(100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EnergyPairwise)->Arg(2048)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Update, ppo, "expected", "energy")->Iterations(1)->Unit(benchmark::kSecond);
+// one update per repetition after a warm-up one; 3 repetitions: mean, median, stddev
+BENCHMARK_CAPTURE(BM_Update, ppo, "expected", "energy")
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->DisplayAggregatesOnly(true)
+    ->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_Update, dppo_energy, "quantile", "energy")
     ->Iterations(1)
+    ->Repetitions(3)
+    ->DisplayAggregatesOnly(true)
     ->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_Update, dppo_quantile_huber, "quantile", "quantile_huber")
     ->Iterations(1)
+    ->Repetitions(3)
+    ->DisplayAggregatesOnly(true)
     ->Unit(benchmark::kSecond);
 
 }  // namespace
@@ -139,6 +150,7 @@ BENCHMARK_CAPTURE(BM_Update, dppo_quantile_huber, "quantile", "quantile_huber")
 
 int main(int argc, char** argv) {
   dppo::ensure_openblas_coretype(argv);
+  dppo::keep_freed_memory_for_reuse();
   torch::set_num_threads(static_cast<int>(std::thread::hardware_concurrency()));
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

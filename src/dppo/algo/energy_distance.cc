@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 #include "dppo/algo/value_losses.h"
@@ -20,22 +21,23 @@ namespace {
 //   d/dx_i = 2 (2 k_i - m) / (n m) - 2 (2 r_i - n + 1) / n^2, r_i the 0-based rank of x_i.
 template <typename T>
 double energy_row(const T* x, const T* y, int64_t n, int64_t m, T* grad, double grad_scale,
-                  std::vector<int64_t>& order, std::vector<double>& ys) {
+                  std::vector<std::pair<double, int64_t>>& xs, std::vector<double>& ys) {
   ys.assign(y, y + m);
-  std::sort(ys.begin(), ys.end());
-  order.resize(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int64_t a, int64_t b) { return x[a] < x[b]; });
+  // PPO sorts its targets once per update (they are the same in every epoch)
+  if (!std::is_sorted(ys.begin(), ys.end())) std::sort(ys.begin(), ys.end());
+  xs.resize(n);
+  for (int64_t i = 0; i < n; ++i) xs[i] = {static_cast<double>(x[i]), i};
+  std::sort(xs.begin(), xs.end());
   const double total_y = std::accumulate(ys.begin(), ys.end(), 0.0);
   double cross = 0, self_x = 0, self_y = 0, below = 0;
   int64_t k = 0;
   for (int64_t r = 0; r < n; ++r) {
-    const double xi = x[order[r]];
+    const double xi = xs[r].first;
     while (k < m && ys[k] < xi) below += ys[k++];
     cross += xi * (2.0 * k - m) - 2.0 * below + total_y;
     self_x += (2.0 * r - n + 1) * xi;
     const double g = 2.0 * (2.0 * k - m) / (n * m) - 2.0 * (2.0 * r - n + 1) / (n * n);
-    grad[order[r]] = static_cast<T>(g * grad_scale);
+    grad[xs[r].second] = static_cast<T>(g * grad_scale);
   }
   for (int64_t j = 0; j < m; ++j) self_y += (2.0 * j - m + 1) * ys[j];
   return 2.0 * cross / (n * m) - 2.0 * self_x / (n * n) - 2.0 * self_y / (m * m);
@@ -55,10 +57,10 @@ class EnergyDistance : public torch::autograd::Function<EnergyDistance> {
       const scalar_t* yp = y.data_ptr<scalar_t>();
       scalar_t* gp = grad.data_ptr<scalar_t>();
       at::parallel_for(0, rows, 64, [&](int64_t begin, int64_t end) {
-        std::vector<int64_t> order;
+        std::vector<std::pair<double, int64_t>> xs;
         std::vector<double> ys;
         for (int64_t b = begin; b < end; ++b) {
-          per_row[b] = energy_row(xp + b * n, yp + b * m, n, m, gp + b * n, 1.0 / rows, order, ys);
+          per_row[b] = energy_row(xp + b * n, yp + b * m, n, m, gp + b * n, 1.0 / rows, xs, ys);
         }
       });
     });

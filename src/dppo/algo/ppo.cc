@@ -125,8 +125,11 @@ void Ppo::compute_targets(Rollout& r, torch::Generator& generator) const {
   auto advantages = generalized_advantages(r.rewards, values, next_values, r.terminated, done,
                                            ppo_.gamma, ppo_.lambda);
   if (critic_.distributional()) {
-    r.value_targets = sr_lambda_targets(r.rewards, r.values, next, r.terminated, done, ppo_.gamma,
-                                        critic_.sr_lambda, generator);
+    // sorted once: every value loss is blind to the order of the targets, and the energy
+    // distance then skips sorting them in each of the epochs
+    r.value_targets = std::get<0>(sr_lambda_targets(r.rewards, r.values, next, r.terminated, done,
+                                                    ppo_.gamma, critic_.sr_lambda, generator)
+                                      .sort(-1));
   } else {
     r.value_targets = (advantages + values).unsqueeze(-1);
   }
