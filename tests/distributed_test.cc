@@ -6,6 +6,7 @@
 #include <torch/torch.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -28,6 +29,10 @@ namespace {
 namespace fs = std::filesystem;
 using std::chrono::milliseconds;
 
+// loopback whatever the host name resolves to (the ranks of these tests, and the `dppo`
+// processes they start, inherit it)
+const bool kOnLoopback = setenv("GLOO_SOCKET_IFNAME", "lo", 0) == 0;
+
 // Runs body(collective) on `ranks` threads, each a rank of one loopback world.
 void on_ranks(int ranks, const std::function<void(Collective&)>& body,
               milliseconds timeout = milliseconds(20000)) {
@@ -44,6 +49,7 @@ void on_ranks(int ranks, const std::function<void(Collective&)>& body,
 }
 
 TEST(Distributed, WorldIsReadLikeTorchrunsAndBadValuesAreNamed) {
+  ASSERT_TRUE(kOnLoopback);
   std::map<std::string, std::string> env;
   const auto get = [&](const char* name) {
     const auto it = env.find(name);
