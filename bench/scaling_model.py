@@ -12,9 +12,9 @@ import argparse
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    p.add_argument("--steps-per-core-s", type=float, default=1353.0,
+    p.add_argument("--steps-per-core-s", type=float, default=1989.0,
                    help="end-to-end env steps/s per core of one rank (locomotion_rough, 1 rank x 2 "
-                        "threads: 2707 steps/s on an AMD EPYC, bench/distributed_e2e.sh)")
+                        "threads: 3977 steps/s on an AMD EPYC, bench/distributed_e2e.sh)")
     p.add_argument("--envs", type=int, default=1024, help="envs per rank")
     p.add_argument("--steps-per-env", type=int, default=24)
     p.add_argument("--budget", type=float, default=3000 * 1024 * 24,
