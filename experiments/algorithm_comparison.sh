@@ -12,8 +12,8 @@
 # TERRAIN: flat | rough (configs/TERRAIN/METHOD.toml). METHOD defaults to dppo ppo dsac.
 # Environment: SEEDS (default "1 2 3"), ITERATIONS (default 150: the budget of README's
 # "Experiment A"), EPISODES (default 100), JOBS (runs at a time, default 2, each with
-# 2 / JOBS threads; a run's output goes to its run directory's train.log), DPPO (the binary,
-# default build/dppo).
+# THREADS threads, default 2 / JOBS; a run's output goes to its run directory's train.log), DPPO
+# (the binary, default build/dppo).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 action="${1:?usage: experiments/algorithm_comparison.sh train|eval|table TERRAIN [METHOD...]}"
@@ -25,7 +25,7 @@ seeds="${SEEDS:-1 2 3}"
 iterations="${ITERATIONS:-150}"
 episodes="${EPISODES:-100}"
 jobs="${JOBS:-2}"
-threads=$((2 / jobs > 0 ? 2 / jobs : 1))
+threads="${THREADS:-$((2 / jobs > 0 ? 2 / jobs : 1))}"
 dppo="${DPPO:-build/dppo}"
 runs="runs/experiments/algorithm_comparison/$terrain"
 kept="results/algorithm_comparison/$terrain"
