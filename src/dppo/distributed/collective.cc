@@ -48,6 +48,7 @@ struct Collective::Group {
     beating = std::thread([this] { send_heartbeats(); });
     try {
       auto options = c10d::ProcessGroupGloo::Options::create(timeout);
+      options->threads = 1;  // dppo waits for each collective before the next one
       const char* interface = std::getenv("GLOO_SOCKET_IFNAME");
       options->devices.push_back(
           interface && *interface ? c10d::ProcessGroupGloo::createDeviceForInterface(interface)
