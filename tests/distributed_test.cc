@@ -282,6 +282,24 @@ TEST(Distributed, TwoRanksEndWithBitIdenticalParametersAndCountBothRanksSamples)
   }
 }
 
+TEST(Distributed, EveryRanksTerrainCurriculumIsKeptAndResumesOnAnyWorldSize) {
+  const auto run = fresh_dir("curriculum") / "run";
+  const std::string rough =
+      "--task locomotion_rough --threads 1 --set env.num_envs=8 --set runner.steps_per_env=4 "
+      "--set policy.actor_hidden=[16] --set policy.critic_hidden=[16] --out " +
+      run.string() + " ";
+  const auto levels_saved = [&] { return load_policy(run / "latest.pt").state.env_state.size(); };
+  auto r = run_shell(train("--nproc 2 " + rough + "--set runner.iterations=2"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(levels_saved(), 2u * 8);  // one terrain level per env of each rank
+  r = run_shell(train("--resume " + rough + "--set runner.iterations=3"));  // alone: rank 0's
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(levels_saved(), 8u);
+  r = run_shell(train("--nproc 2 --resume " + rough + "--set runner.iterations=4"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(levels_saved(), 2u * 8);
+}
+
 // A launcher in the background; its output goes to `log`.
 void start(const std::string& command, const fs::path& log) {
   ASSERT_EQ(std::system((command + " > " + log.string() + " 2>&1 &").c_str()), 0);

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <fstream>
 #include <optional>
+#include <span>
+#include <vector>
 
 #include "dppo/algo/make_algorithm.h"
 #include "dppo/config/config_file.h"
@@ -75,6 +77,8 @@ class Loop {
   }
   void open_run_directory();
   void restore();
+  std::vector<int64_t> curriculum_of_every_rank() const;
+  void restore_curriculum(const std::vector<int64_t>& saved);
   // every rank's samples per iteration
   int64_t samples_per_iteration() const {
     return int64_t{config_.runner.steps_per_env} * env_->num_envs() * collective_->size();
@@ -135,8 +139,32 @@ UpdateStats Loop::update() {
 }
 
 void Loop::save(const std::filesystem::path& path) {
-  state_.env_state = env_->curriculum_state();
   save_checkpoint(path, config_, *algorithm_, state_);
+}
+
+// Every rank's curriculum, rank after rank (a run alone: its own, as before ranks existed).
+std::vector<int64_t> Loop::curriculum_of_every_rank() const {
+  const auto mine = env_->curriculum_state();
+  if (collective_->alone() || mine.empty()) return mine;
+  const auto n = static_cast<int64_t>(mine.size());
+  auto all = torch::zeros({collective_->size(), n}, torch::kLong);
+  all[collective_->rank()].copy_(torch::tensor(at::ArrayRef<int64_t>(mine)));
+  collective_->sum({all});
+  const auto* values = all.data_ptr<int64_t>();
+  return {values, values + all.numel()};
+}
+
+// This rank's part of a saved curriculum: its own where the saving run had this rank (with as
+// many envs), else rank 0's.
+void Loop::restore_curriculum(const std::vector<int64_t>& saved) {
+  const size_t n = env_->curriculum_state().size();
+  if (saved.empty() || n == 0 || saved.size() % n != 0) {
+    if (!saved.empty()) env_->restore_curriculum_state(saved);  // the env names what is wrong
+    return;
+  }
+  const size_t rank = static_cast<size_t>(collective_->rank());
+  const size_t from = rank < saved.size() / n ? rank * n : 0;
+  env_->restore_curriculum_state(std::span<const int64_t>(saved).subspan(from, n));
 }
 
 // Rank 0's run directory: locked, cleared of interrupted writes, its logs cut back to the
@@ -176,11 +204,9 @@ TrainResult Loop::run() {
   if (options_.resume) restore();
   if (leader_) open_run_directory();
   check_ranks_agree("at the start");
-  // a resumed run starts fresh episodes, seeded by where it resumes (every rank its own); every
-  // rank continues rank 0's curriculum
-  if (options_.resume && !state_.env_state.empty()) {
-    env_->restore_curriculum_state(state_.env_state);
-  }
+  // a resumed run starts fresh episodes, seeded by where it resumes (every rank its own), on the
+  // curriculum each rank had
+  if (options_.resume) restore_curriculum(state_.env_state);
   env_->reset(rank_seed(mix_seed(config_.seed, state_.iteration), collective_->rank()));
   env_->set_trained_steps(state_.total_steps / (env_->num_envs() * collective_->size()));
   const auto summary = algorithm_->summary();
@@ -203,6 +229,7 @@ TrainResult Loop::run() {
     state_.elapsed_seconds += seconds;
     report(episodes, stats, seconds, std::chrono::duration<double>(end - update_start).count());
     // the numbered checkpoint before latest.pt: a kill between them repeats the iteration
+    state_.env_state = curriculum_of_every_rank();
     const bool last = state_.iteration == config_.runner.iterations;
     if (leader_ && (state_.iteration % config_.runner.save_interval == 0 || last)) {
       save(options_.run_dir / ("checkpoint_" + std::to_string(state_.iteration) + ".pt"));
