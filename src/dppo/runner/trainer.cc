@@ -84,6 +84,7 @@ class Loop {
     return int64_t{config_.runner.steps_per_env} * env_->num_envs() * collective_->size();
   }
   void check_ranks_agree(const std::string& when) {
+    if (collective_->alone()) return;  // the hash is only worth its cost with ranks to compare
     require_identical(*collective_, fingerprint(*algorithm_->policy()), "the parameters " + when);
   }
   bool collect(std::vector<EpisodeRecord>& episodes);
