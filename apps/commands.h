@@ -43,6 +43,7 @@ void add_export_command(CLI::App& app);
 void add_play_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 void add_step_up_command(CLI::App& app);
+void add_course_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 
 // A command's callback: runs body; an exception becomes one "error: ..." line and exit code 1,

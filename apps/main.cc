@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   dppo::cli::add_record_command(app);
 #endif
   dppo::cli::add_step_up_command(app);
+  dppo::cli::add_course_command(app);
   dppo::cli::add_calibrate_command(app);
   CLI11_PARSE(app, argc, argv);
   return 0;

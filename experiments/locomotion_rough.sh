@@ -8,7 +8,8 @@
 #                                                             metrics row)
 #   experiments/locomotion_rough.sh eval  [METHOD] [RUN_DIR]  risk sweep (one robot per tile, 200),
 #                                                             step-up height sweep (10-50 cm, 40
-#                                                             trials, 1.2 m/s) and calibration
+#                                                             trials, 1.2 m/s), obstacle course
+#                                                             (40 trials) and calibration
 # METHOD: wang (default) | wang_qh | wang_srl | wang_1step | cvar | dppo | ppo | ppo1 | ppo2 | sac
 # | dsac (configs/rough/, the table "The variants of the paper" in README). Results go to results/locomotion_rough/METHOD/; a run
 # directory that is gone (a new machine) is restored from there first, so `train` always
@@ -60,6 +61,7 @@ case "$action" in
       --set locomotion.eval_robots_per_tile=1 --out "$kept/risk_table.json"
     $dppo stepup --checkpoint "$run/latest.pt" --trials 40 --speed 1.2 \
       --heights 0.10,0.15,0.20,0.25,0.27,0.30,0.35,0.40,0.41,0.45,0.50 --out "$kept/step_up.json"
+    $dppo course --checkpoint "$run/latest.pt" --trials 40 --out "$kept/course.json"
     if [ "${method#ppo}" = "$method" ] && [ "$method" != sac ]; then  # no value distribution
       $dppo calibrate --checkpoint "$run/latest.pt" --episodes 100 --snapshot-steps 0,100,300 \
         --out "$kept/calibration.json"

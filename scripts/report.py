@@ -3,8 +3,8 @@
 runs and evaluation tables.
     scripts/report.py PATH... --out DIR [--title TITLE]
 PATH: a run directory (metrics.jsonl), a directory of runs or results (searched two deep), a
-`*.metrics.jsonl` file, or a table written by `dppo eval --out`, `dppo stepup --out` or
-`dppo calibrate --out`. Runs and tables named alike but for a seed suffix (`wang_seed3`) are one
+`*.metrics.jsonl` file, or a table written by `dppo eval --out`, `dppo stepup --out`,
+`dppo course --out` or `dppo calibrate --out`. Runs and tables named alike but for a seed suffix (`wang_seed3`) are one
 group: one curve, with a 95% confidence band across its seeds."""
 import argparse
 import base64
@@ -72,6 +72,16 @@ def step_up_table(tables):
         ", ".join(map(str, trials)), html_table(header, lines))
 
 
+def course_table(tables):
+    """Per route and beta: the outcomes of the obstacle course's trials."""
+    rows = [(t.group, r) for t in tables if t.kind == "course" for r in t.rows]
+    if not rows:
+        return ""
+    columns = ["trials", "refusal", "failure", "success", "fell", "mean_success_time_s"]
+    lines = [[group, r["route"], r["beta"]] + [r.get(c, "") for c in columns] for group, r in rows]
+    return "<h2>Obstacle course</h2>%s" % html_table(["policy", "route", "beta"] + columns, lines)
+
+
 def embed(path):
     with open(path, "rb") as f:
         return "data:image/png;base64," + base64.b64encode(f.read()).decode()
@@ -113,6 +123,7 @@ def main():
         ("reward_terms.png", "Reward terms", lambda p: figures.reward_terms(runs, p)),
         ("risk_sweep.png", "Risk sweep", lambda p: figures.risk_sweep(tables, p)),
         ("step_up.png", "Step-up height sweep", lambda p: figures.step_up(tables, p)),
+        ("course.png", "Obstacle course", lambda p: figures.course(tables, p)),
         ("calibration.png", "Calibration", lambda p: figures.calibration(tables, p)),
         ("value_distributions.png", "Value distributions",
          lambda p: figures.value_distributions(tables, p)),
@@ -128,6 +139,7 @@ def main():
         print("wrote", path)
     body.append(risk_summary(tables))
     body.append(step_up_table(tables))
+    body.append(course_table(tables))
     sources = ", ".join(html.escape(p) for p in args.paths)
     page = PAGE.format(title=html.escape(args.title), body="\n".join(body), sources=sources,
                        date=datetime.date.today().isoformat())

@@ -184,6 +184,38 @@ def step_up(tables, path):
             "and beta; the band is the binomial 95% interval.")
 
 
+COURSE_OUTCOMES = [  # stacked from the bottom: what the trial ended as
+    ("success", "success", "tab:green"), ("refusal", "refusal", "tab:gray"),
+    ("tried", "failure, standing", "tab:orange"), ("fell", "fell", "tab:red"),
+]
+
+
+def course(tables, path):
+    """Per route, one stacked bar per beta: the shares of success, refusal, failure and fall."""
+    rows = [r for t in tables if t.kind == "course" for r in t.rows]
+    routes = list(dict.fromkeys(r["route"] for r in rows))
+    if not routes:
+        return None
+    fig, axes = grid(len(routes), 3.6, 3.0)
+    for ax, route in zip(axes, routes):
+        cells = sorted((r for r in rows if r["route"] == route), key=lambda r: r["beta"])
+        labels = ["%+g" % r["beta"] for r in cells]
+        shares = {"success": [r["success"] for r in cells], "refusal": [r["refusal"] for r in cells],
+                  "fell": [r["fell"] for r in cells],
+                  "tried": [r["failure"] - r["fell"] for r in cells]}
+        bottom = [0.0] * len(cells)
+        for key, label, colour in COURSE_OUTCOMES:
+            ax.bar(labels, shares[key], bottom=bottom, color=colour, label=label)
+            bottom = [b + v for b, v in zip(bottom, shares[key])]
+        ax.set_title("%s (%d trials)" % (route, cells[0]["trials"]))
+        ax.set_xlabel("beta (Wang: > 0 risk-averse)")
+        ax.set_ylim(0, 1)
+    save(fig, axes, path, 7, 90)
+    return ("Obstacle course: robots sent along each route under a forward command at fixed beta; "
+            "the share of trials that got across, refused (never engaged the obstacle), engaged "
+            "without getting across, and fell.")
+
+
 def calibration(tables, path):
     tables = [t for t in tables if t.kind == "calibration"]
     if not tables:

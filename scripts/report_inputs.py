@@ -1,5 +1,5 @@
 """What `scripts/report.py` reads: training runs (metrics.jsonl), risk-sweep tables (`dppo eval
---out`), step-up tables (`dppo stepup --out`) and calibration tables (`dppo calibrate --out`),
+--out`), step-up tables (`dppo stepup --out`), obstacle-course tables (`dppo course --out`) and calibration tables (`dppo calibrate --out`),
 found in the paths given, and grouped so that the seeds of one experiment make one curve with a
 confidence band."""
 import json
@@ -7,7 +7,7 @@ import math
 import os
 import re
 
-GENERIC_TABLE_NAMES = {"risk_table", "step_up", "calibration"}
+GENERIC_TABLE_NAMES = {"risk_table", "step_up", "calibration", "course"}
 SEED_SUFFIX = re.compile(r"[_-]?(seed|s)\d+$")
 
 # two-sided 95% Student-t quantiles by degrees of freedom (1.96 beyond the table)
@@ -44,7 +44,7 @@ class Run:
 
 
 class Table:
-    """One evaluation table: kind is 'risk', 'stepup' or 'calibration'."""
+    """One evaluation table: kind is 'risk', 'stepup', 'course' or 'calibration'."""
 
     def __init__(self, name, path, kind, rows, distributions=()):
         self.name, self.path, self.kind, self.rows = name, path, kind, rows
@@ -75,6 +75,8 @@ def table_kind(rows):
     keys = rows[0].keys()
     if "step_height" in keys and "refusal" in keys:
         return "stepup"
+    if "route" in keys and "refusal" in keys:
+        return "course"
     if "beta" in keys and "mean_return" in keys:
         return "risk"
     return None

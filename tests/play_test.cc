@@ -8,6 +8,7 @@
 
 #include "cli_run.h"
 #include "dppo/config/config_file.h"
+#include "dppo/eval/obstacle_course.h"
 #include "dppo/eval/play_session.h"
 #include "dppo/eval/risk_sweep.h"
 #include "dppo/eval/step_up.h"
@@ -209,16 +210,84 @@ TEST(StepUp, EveryTrialHasOneOutcome) {
   const auto rows = step_up_experiment(options);
   ASSERT_EQ(rows.size(), 2u);
   for (const auto& r : rows) {
-    EXPECT_EQ(r.trials, 4);
-    EXPECT_NEAR(r.refusal + r.failure + r.success, 1.0, 1e-12);
-    EXPECT_EQ(r.success, 0.0);  // an untrained policy does not get up a 41 cm step in 1 s
-    EXPECT_LE(r.fell, r.failure + 1e-12);
+    EXPECT_EQ(r.outcomes.trials, 4);
+    EXPECT_NEAR(r.outcomes.refusal + r.outcomes.failure + r.outcomes.success, 1.0, 1e-12);
+    EXPECT_EQ(r.outcomes.success, 0.0);  // an untrained policy does not get up 41 cm in 1 s
+    EXPECT_LE(r.outcomes.fell, r.outcomes.failure + 1e-12);
   }
   const auto json = nlohmann::json::parse(step_up_json(rows));
   ASSERT_EQ(json.size(), 2u);
   EXPECT_DOUBLE_EQ(json[0]["step_height"].get<double>(), 0.41);
   EXPECT_DOUBLE_EQ(json[0]["beta"].get<double>(), -1.0);
   EXPECT_EQ(json[0]["trials"].get<int>(), 4);
+}
+
+TEST(Trials, TallyCountsEachTrialOnceAndFallsAsFailures) {
+  std::vector<TrialRecord> records(5);
+  records[0].tried = true;                                     // failure
+  records[1].succeeded = true, records[1].success_time = 2.0;  // success
+  records[2].fell = true;                                      // failure, fell
+  records[4].succeeded = records[4].fell = true;               // fell first: failure
+  records[3].success_time = 7.0;                               // refusal: its time is ignored
+  const TrialOutcomes o = tally(records);
+  EXPECT_EQ(o.trials, 5);
+  EXPECT_DOUBLE_EQ(o.refusal, 0.2);
+  EXPECT_DOUBLE_EQ(o.failure, 0.6);
+  EXPECT_DOUBLE_EQ(o.success, 0.2);
+  EXPECT_DOUBLE_EQ(o.fell, 0.4);
+  EXPECT_DOUBLE_EQ(o.mean_success_time, 2.0);
+  EXPECT_EQ(tally({}).trials, 0);
+}
+
+// Poses written into a robot's MuJoCo state on the course scene, judged as after a policy step.
+TEST(Course, JudgesEngagementAndCrossingFromFeetAndBase) {
+  SessionOptions options;
+  options.checkpoint = flat_checkpoint();
+  options.scene = "course";
+  PlaySession session(options);
+  mjData* d = session.data(0);
+  std::vector<int> feet = {mj_name2id(session.model(), mjOBJ_GEOM, "LF_FOOT")};
+  ASSERT_GE(feet[0], 0);
+  const RobotView view{session.model(), d, feet, session.scene().start};
+  auto judge = [&](const std::string& route, double foot_x, double foot_z, double base_x,
+                   double base_y) {
+    mjtNum* foot = d->geom_xpos + 3 * feet[0];
+    foot[0] = foot_x, foot[1] = 0, foot[2] = foot_z;
+    d->qpos[0] = base_x, d->qpos[1] = base_y;
+    TrialRecord record;
+    judge_course_trial(course_route(route), view, record);
+    return std::pair{record.tried, record.succeeded};
+  };
+  using Judged = std::pair<bool, bool>;
+  // barrier (8.0 m, 55 cm): a foot raised beside its face engages, one on the ground does not
+  EXPECT_EQ(judge("barrier", 7.95, 0.35, 7.5, 0), (Judged{true, false}));
+  EXPECT_EQ(judge("barrier", 7.95, 0.05, 7.5, 0), (Judged{false, false}));
+  EXPECT_EQ(judge("barrier", 8.2, 0.05, 9.1, 0.5), (Judged{true, true}));
+  EXPECT_EQ(judge("barrier", 7.0, 0.05, 9.1, 2.5), (Judged{false, false}));  // went around
+  // stairs down (edge 3.0 m): a foot must be over the drop
+  EXPECT_EQ(judge("stairs_down", 3.01, 0.75, 2.6, 0), (Judged{false, false}));
+  EXPECT_EQ(judge("stairs_down", 3.05, 0.60, 2.7, 0), (Judged{true, false}));
+  EXPECT_EQ(judge("stairs_down", 5.5, 0.0, 5.1, -3.0), (Judged{true, true}));
+  EXPECT_EQ(judge("pit", 16.9, 0.85, 17.9, 0), (Judged{false, false}));
+  EXPECT_THROW(course_route("lava"), std::invalid_argument);
+}
+
+TEST(Course, EveryTrialHasOneOutcome) {
+  CourseOptions options;
+  options.checkpoint = flat_checkpoint();
+  options.routes = {"barrier"};
+  options.betas = {0.0};
+  options.trials = 3;
+  const auto rows = course_experiment(options);
+  ASSERT_EQ(rows.size(), 1u);
+  const TrialOutcomes& o = rows[0].outcomes;
+  EXPECT_EQ(o.trials, 3);
+  EXPECT_NEAR(o.refusal + o.failure + o.success, 1.0, 1e-12);
+  EXPECT_EQ(o.success, 0.0);  // an untrained policy does not get over a 55 cm barrier
+  EXPECT_DOUBLE_EQ(rows[0].duration, 2 * (9.0 - 6.5 + 0.5) / 1.0 + 3.0);
+  const auto json = nlohmann::json::parse(course_json(rows));
+  EXPECT_EQ(json[0]["route"].get<std::string>(), "barrier");
+  EXPECT_EQ(json[0]["trials"].get<int>(), 3);
 }
 
 TEST(RiskSweep, EvaluatesAtThePenaltiesTrainingReached) {

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """The report in a real browser: scripts/report.py draws the committed risky_bridge results (ten
-seeds: training curves and risk tables) and a step-up table; headless Chromium opens the page,
+seeds: training curves and risk tables), a step-up and an obstacle-course table; headless Chromium opens the page,
 every figure must load (the page counts images whose naturalWidth > 0 after the load event) and a
 screenshot must not be blank. Exits non-zero with the reason on failure.
     report_test.py SOURCE_DIR WORK_DIR"""
@@ -33,12 +33,18 @@ def main(source, work):
     json.dump([{"step_height": h, "beta": b, "trials": 40, "refusal": r, "failure": 0.5 - r / 2,
                 "success": 0.5 - r / 2, "fell": 0.1}
                for h in (0.27, 0.41) for b, r in ((-1.5, 0.0), (1.5, 0.6))], open(step_up, "w"))
+    course = os.path.join(work, "course.json")
+    json.dump([{"route": route, "beta": b, "trials": 40, "refusal": r, "failure": 0.6 - r,
+                "success": 0.4, "fell": 0.2 if r < 0.6 else 0.0, "mean_success_time_s": 5.0}
+               for route in ("barrier", "pit") for b, r in ((-1.5, 0.0), (1.5, 0.6))],
+              open(course, "w"))
     out = os.path.join(work, "report")
     subprocess.run(["/usr/bin/python3", os.path.join(source, "scripts", "report.py"),
-                    os.path.join(source, "results", "risky_bridge_seeds"), step_up,
+                    os.path.join(source, "results", "risky_bridge_seeds"), step_up, course,
                     "--out", out], check=True)
     page = "file://" + os.path.join(out, "index.html")
-    for figure in ("training.png", "training_time.png", "risk_sweep.png", "step_up.png"):
+    for figure in ("training.png", "training_time.png", "risk_sweep.png", "step_up.png",
+                   "course.png"):
         if not os.path.exists(os.path.join(out, figure)):
             fail("the report did not draw " + figure)
 
@@ -49,9 +55,9 @@ def main(source, work):
     loaded = re.search(r'data-images-loaded="(\d+)"', dom.stdout)
     if not total or not loaded:
         fail("the page's load script did not run: " + dom.stdout[:500])
-    if int(total.group(1)) < 4 or loaded.group(1) != total.group(1):
+    if int(total.group(1)) < 5 or loaded.group(1) != total.group(1):
         fail("%s of %s images loaded" % (loaded.group(1), total.group(1)))
-    if "Step-up" not in dom.stdout or "Risk sweep table" not in dom.stdout:
+    if any(t not in dom.stdout for t in ("Step-up", "Risk sweep table", "Obstacle course")):
         fail("the page lacks its tables")
 
     shot = os.path.join(work, "screenshot.png")

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "dppo/eval/play_session.h"
+#include "dppo/eval/trials.h"
 
 namespace dppo {
 
@@ -23,9 +23,7 @@ struct StepUpOptions {
 
 struct StepUpRow {
   double height = 0, beta = 0;
-  int trials = 0;
-  double refusal = 0, failure = 0, success = 0;  // shares of the trials, summing to 1
-  double fell = 0;  // share that fell before getting up (part of the failures)
+  TrialOutcomes outcomes;  // tried: a foot on top; success: the base up on the step
 };
 
 std::vector<StepUpRow> step_up_experiment(const StepUpOptions& options);

@@ -25,14 +25,22 @@ double parse_number(const std::string& text, const std::string& spec) {
 // The course's height profile along x (m); the barrier spans |y| < 2 m only, so that a robot
 // can walk around it as the paper's risk-averse policy does (route d).
 double course_height(double x, double y) {
-  if (x < 3.0) return 0.75;                                             // start platform
-  if (x < 4.5) return 0.75 - 0.25 * (std::floor((x - 3.0) / 0.5) + 1);  // stairs, 25 cm steps
-  if (x >= 8.0 && x < 8.4) return std::abs(y) < 2.0 ? 0.55 : 0.0;       // barrier
-  if (x < 11.0) return 0.0;
-  if (x < 15.0) return 0.85 * (x - 11.0) / 4.0;  // ramp, 12 degrees
-  if (x < 17.0) return 0.85;                     // platform
-  if (x < 22.0) return 0.0;                      // the pit, 85 cm deep
-  return 0.85;                                   // its far wall
+  using L = CourseLayout;
+  if (x < L::kStairsStart) return L::kPlatformHeight;  // start platform
+  if (x < L::kStairsEnd) {
+    return L::kPlatformHeight -
+           L::kStairRise * (std::floor((x - L::kStairsStart) / L::kStairRun) + 1);
+  }
+  if (x >= L::kBarrierStart && x < L::kBarrierEnd) {
+    return std::abs(y) < L::kBarrierHalfWidth ? L::kBarrierHeight : 0.0;
+  }
+  if (x < L::kRampStart) return 0.0;
+  if (x < L::kRampEnd) {  // 12 degrees
+    return L::kRampHeight * (x - L::kRampStart) / (L::kRampEnd - L::kRampStart);
+  }
+  if (x < L::kPitStart) return L::kRampHeight;  // platform
+  if (x < L::kPitEnd) return 0.0;               // the pit
+  return L::kRampHeight;                        // its far wall
 }
 
 Terrain obstacle_course(double resolution) {
@@ -53,7 +61,7 @@ Terrain obstacle_course(double resolution) {
   t.tile_length = 28.0, t.tile_width = 10.0;
   t.column_types = {TerrainType::kFlat};
   t.column_inverted = {false};
-  t.origins = {{1.5, 0.0, 0.75}};
+  t.origins = {{CourseLayout::kStartX, 0.0, CourseLayout::kPlatformHeight}};
   return t;
 }
 
@@ -87,7 +95,7 @@ PlayScene make_play_scene(const std::string& spec, const TerrainConfig& config, 
   const std::string arg = colon == std::string::npos ? "" : spec.substr(colon + 1);
   if (name == "flat" && arg.empty()) return {spec, std::nullopt, {0, 0, 0}};
   if (name == "course" && arg.empty())
-    return {spec, obstacle_course(config.horizontal_scale), {1.5, 0, 0}};
+    return {spec, obstacle_course(config.horizontal_scale), {CourseLayout::kStartX, 0, 0}};
   if (name == "step") {
     TerrainConfig step = config;
     step.rows = 1;

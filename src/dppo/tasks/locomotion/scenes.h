@@ -18,6 +18,18 @@ struct PlayScene {
   SpawnPose start;                 // of the middle robot, facing +x
 };
 
+// The obstacle course's sections along +x (m), shared by its height field and the routes of its
+// measured protocol (eval/obstacle_course.h).
+struct CourseLayout {
+  static constexpr double kStartX = 1.5;  // the scene's start, on the start platform
+  static constexpr double kPlatformHeight = 0.75, kStairsStart = 3.0, kStairsEnd = 4.5;
+  static constexpr double kStairRise = 0.25, kStairRun = 0.5;
+  static constexpr double kBarrierStart = 8.0, kBarrierEnd = 8.4, kBarrierHeight = 0.55;
+  static constexpr double kBarrierHalfWidth = 2.0;  // m in |y|: a robot can walk around it
+  static constexpr double kRampStart = 11.0, kRampEnd = 15.0, kRampHeight = 0.85;
+  static constexpr double kPitStart = 17.0, kPitEnd = 22.0;  // the pit is kRampHeight deep
+};
+
 // Scene names:
 //   flat                 a plane
 //   TYPE[:LEVEL]         a column of terrain TYPE (stairs_up, gaps, ...; see terrain.h) over all

@@ -1,0 +1,66 @@
+// Commanded trials, the protocol of the paper's step-up experiment and obstacle course: robots
+// sent straight at an obstacle under one forward command and a fixed beta, each trial ending as a
+// refusal (never engaged the obstacle, did not fall), a failure (engaged or fell, without getting
+// across) or a success (got across before any fall).
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dppo/tasks/locomotion/locomotion_env.h"
+#include "dppo/util/json.h"
+
+namespace dppo {
+
+struct TrialRecord {
+  bool tried = false;       // engaged the obstacle (e.g. a foot on the step)
+  bool succeeded = false;   // got across
+  bool fell = false;        // fell before succeeding: a fall after getting across does not count
+  double success_time = 0;  // s from the start to the first step that counted as across
+};
+
+struct TrialOutcomes {
+  int trials = 0;
+  double refusal = 0, failure = 0, success = 0;  // shares of the trials, summing to 1
+  double fell = 0;                               // share that fell (part of the failures)
+  double mean_success_time = 0;                  // s, over the successes (0 if none)
+};
+
+TrialOutcomes tally(const std::vector<TrialRecord>& records);
+
+struct TrialSetup {
+  std::string checkpoint;
+  std::string scene;               // a play scene (scenes.h)
+  std::vector<SpawnPose> offsets;  // one robot per offset from the scene's start
+  double speed = 1.0;              // m/s forward command
+  double beta = 0;
+  double duration = 6.0;  // s
+  uint64_t seed = 1;
+};
+
+// The state of one robot after a policy step, for a watcher to judge.
+struct RobotView {
+  const mjModel* model;
+  const mjData* data;
+  const std::vector<int>& feet;  // the four foot geoms
+  const SpawnPose& scene_start;  // where the scene puts its robots, obstacles are placed from it
+};
+
+// Runs the trials of `setup`; after every policy step, watch(robot, view, record) updates that
+// robot's record (tried / succeeded); falls and success times are kept here.
+using TrialWatcher = std::function<void(const RobotView&, TrialRecord&)>;
+std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher& watch);
+
+// Trials' start offsets: `trials` robots up to `back` m behind the start, across [-across,
+// across] m, heading within +-0.2 rad of +x.
+std::vector<SpawnPose> spread_starts(int trials, double back, double across, uint64_t seed);
+
+// The outcomes as table columns (trials refusal failure success fell) and as JSON members.
+std::string outcome_columns_header();
+std::string outcome_columns(const TrialOutcomes& o);
+void add_outcome_json(const TrialOutcomes& o, Json& row);
+
+}  // namespace dppo
