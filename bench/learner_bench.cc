@@ -10,8 +10,10 @@
 #include "dppo/algo/make_algorithm.h"
 #include "dppo/algo/ppo.h"
 #include "dppo/algo/sac.h"
+#include "dppo/algo/sr_lambda.h"
 #include "dppo/algo/value_losses.h"
 #include "dppo/config/train_config.h"
+#include "dppo/risk/distortion_tensor.h"
 #include "dppo/util/allocator.h"
 #include "dppo/util/openblas.h"
 
@@ -29,6 +31,10 @@ TrainConfig legged_gym_config(const std::string& critic, const std::string& loss
   return c;
 }
 
+// Each env's beta, repeated over the steps as in a rollout (beta changes with the command, every
+// 10 s = 500 steps): [kSteps * kEnvs], step-major.
+torch::Tensor env_betas() { return (torch::rand({kEnvs}) * 3 - 1.5).repeat({kSteps}); }
+
 // A rollout with random content of the right shapes.
 Rollout random_rollout(const PolicyShape& shape) {
   Rollout r(kSteps, kEnvs, shape);
@@ -36,7 +42,7 @@ Rollout random_rollout(const PolicyShape& shape) {
   r.actions.normal_();
   r.log_probs.normal_();
   r.means.normal_();
-  r.beta.uniform_(-1.5, 1.5);
+  r.beta.copy_(env_betas().view({kSteps, kEnvs}));
   r.rewards.normal_();
   r.terminated = (torch::rand({kSteps, kEnvs}) < 0.01).to(torch::kFloat);
   r.timed_out = (torch::rand({kSteps, kEnvs}) < 0.005).to(torch::kFloat);
@@ -68,6 +74,29 @@ void BM_ComputeTargets(benchmark::State& state, const std::string& critic) {
   Rollout rollout = random_rollout(shape);
   auto generator = at::make_generator<at::CPUGeneratorImpl>(1);
   for (auto _ : state) ppo.compute_targets(rollout, generator);
+}
+
+// The pieces of BM_ComputeTargets/quantile: the Wang-distorted value of every state's quantiles
+// (done twice: the values and their successors) and the SR(lambda) targets without (0) and with (1)
+// their sort.
+void BM_DistortedValue(benchmark::State& state) {
+  const auto quantiles = torch::randn({kEnvs * kSteps, kQuantiles});
+  const auto beta = env_betas();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(distorted_value(RiskMetric::kWang, quantiles, beta));
+}
+
+void BM_SrLambdaTargets(benchmark::State& state) {
+  const auto samples = torch::randn({kSteps, kEnvs, kQuantiles});
+  const auto next = torch::randn({kSteps, kEnvs, kQuantiles});
+  const auto rewards = torch::randn({kSteps, kEnvs});
+  const auto terminated = (torch::rand({kSteps, kEnvs}) < 0.01).to(torch::kFloat);
+  auto generator = at::make_generator<at::CPUGeneratorImpl>(1);
+  for (auto _ : state) {
+    const auto targets =
+        sr_lambda_targets(rewards, samples, next, terminated, terminated, 0.99, 0.95, generator);
+    benchmark::DoNotOptimize(state.range(0) ? sorted_rows(targets) : targets);
+  }
 }
 
 // One minibatch of value losses: the closed forms here against the pairwise definition.
@@ -123,6 +152,8 @@ void BM_Gemm(benchmark::State& state) {
 BENCHMARK(BM_Gemm)->Arg(1024)->Arg(2048)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ComputeTargets, expected, "expected")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ComputeTargets, quantile, "quantile")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DistortedValue)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SrLambdaTargets)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EnergyClosedForm)->Arg(2048)->Arg(24576)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SacGradientStep, sac, "sac")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SacGradientStep, dsac, "dsac")->Unit(benchmark::kMillisecond);

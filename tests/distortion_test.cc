@@ -97,5 +97,31 @@ TEST(Distortion, TensorVersionMatchesScalar) {
   }
 }
 
+// Rows share betas (an env keeps its beta over a rollout); the fused path without autograd and the
+// differentiable one agree with the scalar definition, and the gradient is the weight of each
+// quantile's rank.
+TEST(Distortion, RowsSharingBetasGiveTheSameValuesOnBothPaths) {
+  const std::vector<double> b = {0.5, -1.0, 0.5, 1.2, -1.0, 0.5};
+  const auto beta = torch::tensor(b, torch::kFloat32);
+  const auto quantiles = torch::randn({6, 17});
+  const auto fast = distorted_value(RiskMetric::kWang, quantiles, beta);
+  const auto q = quantiles.clone().requires_grad_();
+  const auto differentiable = distorted_value(RiskMetric::kWang, q, beta);
+  differentiable.sum().backward();
+  ASSERT_TRUE(differentiable.requires_grad());
+  for (int i = 0; i < 6; ++i) {
+    std::vector<double> row(17);
+    for (int k = 0; k < 17; ++k) row[k] = quantiles[i][k].item<double>();
+    const double expected = distorted_value(RiskMetric::kWang, b[i], row);
+    EXPECT_NEAR(fast[i].item<double>(), expected, 1e-5);
+    EXPECT_NEAR(differentiable[i].item<double>(), expected, 1e-5);
+    const auto weights = distortion_weights(RiskMetric::kWang, b[i], 17);
+    const auto rank = quantiles[i].argsort().argsort();
+    for (int k = 0; k < 17; ++k) {
+      EXPECT_NEAR(q.grad()[i][k].item<double>(), weights[rank[k].item<int64_t>()], 1e-6);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dppo

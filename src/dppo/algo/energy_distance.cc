@@ -1,15 +1,15 @@
-// The energy distance as one fused kernel per row: both sets sorted once, the cross term by a
-// merge, the self terms from ranks, and the exact gradient with respect to the predictions
-// computed in the same pass (no autograd graph through sorts and gathers: ~6x faster at
-// N = M = 100 than the tensor-op version it replaced).
+// The energy distance as one fused kernel per row: both sets sorted once (by radix), the cross
+// term by a merge, the self terms from ranks, and the exact gradient with respect to the
+// predictions computed in the same pass (no autograd graph through sorts and gathers: ~6x faster
+// at N = M = 100 than the tensor-op version it replaced).
 #include <torch/torch.h>
 
 #include <algorithm>
 #include <numeric>
-#include <utility>
 #include <vector>
 
 #include "dppo/algo/value_losses.h"
+#include "dppo/util/radix_sort.h"
 
 namespace dppo {
 
@@ -20,24 +20,34 @@ namespace {
 // With x ascending, k_i = #{y < x_i}: sum_j |x_i - y_j| = x_i (2 k_i - m) - 2 S(k_i) + S(m), and
 //   d/dx_i = 2 (2 k_i - m) / (n m) - 2 (2 r_i - n + 1) / n^2, r_i the 0-based rank of x_i.
 template <typename T>
+struct RowBuffers {
+  RowSorter sorter;
+  std::vector<T> xs, ys;
+  std::vector<int32_t> position;  // of each sorted x in its row
+};
+
+template <typename T>
 double energy_row(const T* x, const T* y, int64_t n, int64_t m, T* grad, double grad_scale,
-                  std::vector<std::pair<double, int64_t>>& xs, std::vector<double>& ys) {
-  ys.assign(y, y + m);
+                  RowBuffers<T>& buffers) {
+  auto& [sorter, xs, ys, position] = buffers;
+  xs.resize(n), ys.resize(m), position.resize(n);
   // PPO sorts its targets once per update (they are the same in every epoch)
-  if (!std::is_sorted(ys.begin(), ys.end())) std::sort(ys.begin(), ys.end());
-  xs.resize(n);
-  for (int64_t i = 0; i < n; ++i) xs[i] = {static_cast<double>(x[i]), i};
-  std::sort(xs.begin(), xs.end());
+  if (std::is_sorted(y, y + m)) {
+    ys.assign(y, y + m);
+  } else {
+    sorter.sort(y, static_cast<int>(m), ys.data(), nullptr);
+  }
+  sorter.sort(x, static_cast<int>(n), xs.data(), position.data());
   const double total_y = std::accumulate(ys.begin(), ys.end(), 0.0);
   double cross = 0, self_x = 0, self_y = 0, below = 0;
   int64_t k = 0;
   for (int64_t r = 0; r < n; ++r) {
-    const double xi = xs[r].first;
+    const double xi = xs[r];
     while (k < m && ys[k] < xi) below += ys[k++];
     cross += xi * (2.0 * k - m) - 2.0 * below + total_y;
     self_x += (2.0 * r - n + 1) * xi;
     const double g = 2.0 * (2.0 * k - m) / (n * m) - 2.0 * (2.0 * r - n + 1) / (n * n);
-    grad[xs[r].second] = static_cast<T>(g * grad_scale);
+    grad[position[r]] = static_cast<T>(g * grad_scale);
   }
   for (int64_t j = 0; j < m; ++j) self_y += (2.0 * j - m + 1) * ys[j];
   return 2.0 * cross / (n * m) - 2.0 * self_x / (n * n) - 2.0 * self_y / (m * m);
@@ -57,10 +67,9 @@ class EnergyDistance : public torch::autograd::Function<EnergyDistance> {
       const scalar_t* yp = y.data_ptr<scalar_t>();
       scalar_t* gp = grad.data_ptr<scalar_t>();
       at::parallel_for(0, rows, 64, [&](int64_t begin, int64_t end) {
-        std::vector<std::pair<double, int64_t>> xs;
-        std::vector<double> ys;
+        RowBuffers<scalar_t> buffers;
         for (int64_t b = begin; b < end; ++b) {
-          per_row[b] = energy_row(xp + b * n, yp + b * m, n, m, gp + b * n, 1.0 / rows, xs, ys);
+          per_row[b] = energy_row(xp + b * n, yp + b * m, n, m, gp + b * n, 1.0 / rows, buffers);
         }
       });
     });

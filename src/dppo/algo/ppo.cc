@@ -127,9 +127,8 @@ void Ppo::compute_targets(Rollout& r, torch::Generator& generator) const {
   if (critic_.distributional()) {
     // sorted once: every value loss is blind to the order of the targets, and the energy
     // distance then skips sorting them in each of the epochs
-    r.value_targets = std::get<0>(sr_lambda_targets(r.rewards, r.values, next, r.terminated, done,
-                                                    ppo_.gamma, critic_.sr_lambda, generator)
-                                      .sort(-1));
+    r.value_targets = sorted_rows(sr_lambda_targets(r.rewards, r.values, next, r.terminated, done,
+                                                    ppo_.gamma, critic_.sr_lambda, generator));
   } else {
     r.value_targets = (advantages + values).unsqueeze(-1);
   }

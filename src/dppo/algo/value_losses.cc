@@ -2,6 +2,10 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
+
+#include "dppo/util/radix_sort.h"
+
 namespace dppo {
 
 namespace {
@@ -21,7 +25,7 @@ struct SortedTargets {
 };
 
 SortedTargets sort_targets(const torch::Tensor& target) {
-  const auto y = std::get<0>(target.sort(1));
+  const auto y = sorted_rows(target);
   const auto zero = torch::zeros({y.size(0), 1}, y.options());
   return {y, torch::cat({zero, y.cumsum(1)}, 1), torch::cat({zero, (y * y).cumsum(1)}, 1),
           y.size(1)};
@@ -87,6 +91,29 @@ torch::Tensor quantile_l1_loss(const torch::Tensor& pred, const torch::Tensor& t
   const auto above = (t.sum1.slice(1, t.count) - sum_below) - (t.count - n_below) * theta;
   const auto tau = quantile_fractions(theta.size(1), theta.options());
   return (((1 - tau) * below + tau * above).mean() / t.count).to(pred.scalar_type());
+}
+
+torch::Tensor sorted_rows(const torch::Tensor& x) {
+  TORCH_CHECK(x.dim() >= 1, "sorted_rows: expected at least one dimension");
+  const auto in = x.detach().contiguous();
+  auto out = torch::empty_like(in);
+  const int64_t n = in.size(-1), rows = n > 0 ? in.numel() / n : 0;
+  AT_DISPATCH_FLOATING_TYPES(in.scalar_type(), "sorted_rows", [&] {
+    const scalar_t* ip = in.data_ptr<scalar_t>();
+    scalar_t* op = out.data_ptr<scalar_t>();
+    at::parallel_for(0, rows, 256, [&](int64_t begin, int64_t end) {
+      RowSorter sorter;
+      for (int64_t b = begin; b < end; ++b) {
+        const scalar_t* row = ip + b * n;
+        if (std::is_sorted(row, row + n)) {
+          std::copy(row, row + n, op + b * n);
+        } else {
+          sorter.sort(row, static_cast<int>(n), op + b * n, nullptr);
+        }
+      }
+    });
+  });
+  return out;
 }
 
 torch::Tensor resample(const torch::Tensor& samples, int64_t count, torch::Generator& generator) {

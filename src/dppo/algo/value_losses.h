@@ -24,6 +24,11 @@ torch::Tensor quantile_huber_loss(const torch::Tensor& pred, const torch::Tensor
 // Quantile regression (pinball) loss: |tau_hat_i - 1{d < 0}| |d|.
 torch::Tensor quantile_l1_loss(const torch::Tensor& pred, const torch::Tensor& target);
 
+// The last dimension of x sorted ascending, values only and without autograd (radix per row,
+// radix_sort.h; rows already ascending are copied): for value targets, which every loss here
+// treats as a set.
+torch::Tensor sorted_rows(const torch::Tensor& x);
+
 // Rows of `samples` [B, K] resampled with replacement to [B, count].
 torch::Tensor resample(const torch::Tensor& samples, int64_t count, torch::Generator& generator);
 

@@ -2,7 +2,11 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
+
+#include "dppo/util/radix_sort.h"
 
 namespace dppo {
 
@@ -36,13 +40,52 @@ torch::Tensor distortion_weights(RiskMetric metric, const torch::Tensor& beta, i
   return g.slice(1, 1) - g.slice(1, 0, n);
 }
 
+namespace {
+
+// sum_k weights[which[b], k] * (row b of quantiles, ascending), without autograd: each row sorted
+// in a small buffer by radix (no [B, N] sorted copy and int64 index tensor as torch::sort makes).
+torch::Tensor sorted_weighted_sum(const torch::Tensor& quantiles, const torch::Tensor& weights,
+                                  const torch::Tensor& which) {
+  const auto q = quantiles.contiguous();
+  const auto w = weights.to(torch::kFloat64).contiguous();
+  const auto index = which.to(torch::kLong).contiguous();
+  const int64_t rows = q.size(0), n = q.size(1);
+  auto out = torch::empty({rows}, q.options());
+  AT_DISPATCH_FLOATING_TYPES(q.scalar_type(), "distorted_value", [&] {
+    const scalar_t* qp = q.data_ptr<scalar_t>();
+    const double* wp = w.data_ptr<double>();
+    const int64_t* ip = index.data_ptr<int64_t>();
+    scalar_t* op = out.data_ptr<scalar_t>();
+    at::parallel_for(0, rows, 256, [&](int64_t begin, int64_t end) {
+      RowSorter sorter;
+      std::vector<scalar_t> row(n);
+      for (int64_t b = begin; b < end; ++b) {
+        sorter.sort(qp + b * n, static_cast<int>(n), row.data(), nullptr);
+        const double* weight = wp + ip[b] * n;
+        double value = 0;
+        for (int64_t k = 0; k < n; ++k) value += weight[k] * row[k];
+        op[b] = static_cast<scalar_t>(value);
+      }
+    });
+  });
+  return out;
+}
+
+}  // namespace
+
 torch::Tensor distorted_value(RiskMetric metric, const torch::Tensor& quantiles,
                               const torch::Tensor& beta) {
   if (metric == RiskMetric::kNeutral) return quantiles.mean(1);
   const int64_t n = quantiles.size(1);
+  // an env keeps its beta over a rollout: the weights of each distinct beta are computed once
+  const auto [distinct, which] = torch::_unique(beta.reshape({-1}), /*sorted=*/false,
+                                                /*return_inverse=*/true);
+  const auto weights = distortion_weights(metric, distinct, static_cast<int>(n));
+  if (!(quantiles.requires_grad() && torch::GradMode::is_enabled())) {
+    return sorted_weighted_sum(quantiles, weights, which);
+  }
   const auto sorted = std::get<0>(quantiles.sort(1));
-  const auto weights = distortion_weights(metric, beta, static_cast<int>(n));
-  return (weights.to(quantiles.scalar_type()) * sorted).sum(1);
+  return (weights.to(quantiles.scalar_type()).index_select(0, which) * sorted).sum(1);
 }
 
 }  // namespace dppo
