@@ -7,6 +7,9 @@
 #       skipped
 #   experiments/algorithm_comparison.sh eval   TERRAIN [METHOD...]  evaluate every numbered
 #       checkpoint and the last at the neutral beta (deterministic actions, the original reward)
+#   experiments/algorithm_comparison.sh sweep  TERRAIN [METHOD...]  the risk sweep of the last
+#       checkpoint at the method's betas (experiment B, the paper's Figure 5): METHOD_seedS.json
+#       beside the seeds, EPISODES episodes per beta (on rough terrain one robot per tile)
 #   experiments/algorithm_comparison.sh save   TERRAIN [METHOD...]  keep runs stopped midway
 #   experiments/algorithm_comparison.sh table  TERRAIN              the comparison table
 # TERRAIN: flat | rough (configs/TERRAIN/METHOD.toml). METHOD defaults to dppo ppo dsac.
@@ -16,7 +19,7 @@
 # (the binary, default build/dppo).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-action="${1:?usage: experiments/algorithm_comparison.sh train|eval|table TERRAIN [METHOD...]}"
+action="${1:?usage: experiments/algorithm_comparison.sh train|eval|sweep|save|table TERRAIN [METHOD...]}"
 terrain="${2:?terrain: flat | rough}"
 shift 2
 methods=("$@")
@@ -85,6 +88,19 @@ eval_one() {  # learning curve of the evaluation return: every numbered checkpoi
   done
 }
 
+sweep_one() {  # the risk sweep (every beta the method reports) of the last checkpoint
+  local method="$1" seed="$2"
+  local run="$runs/$method/seed$seed" keep="$kept/$method/seed$seed"
+  local table="$kept/$method/${method}_seed$seed.json"  # named for the report's groups
+  restore "$run" "$keep"
+  [ -f "$table" ] && return 0
+  local per_tile=()
+  [ "$terrain" = rough ] && per_tile=(--set locomotion.eval_robots_per_tile=1)
+  $dppo eval --checkpoint "$run/latest.pt" --episodes "$episodes" "${per_tile[@]}" \
+    --out "$table.tmp" > /dev/null
+  mv "$table.tmp" "$table"
+}
+
 # every method x seed, JOBS at a time (training) or one at a time (evaluation); fails if one does
 each_run() {
   local command="$1" parallel="$2" failed=0
@@ -107,6 +123,7 @@ each_run() {
 case "$action" in
   train) each_run train_one "$jobs" ;;
   eval) each_run eval_one 1 ;;
+  sweep) each_run sweep_one 1 ;;
   save)
     for seed in $seeds; do
       for method in "${methods[@]}"; do
@@ -117,5 +134,5 @@ case "$action" in
     done
     ;;
   table) /usr/bin/python3 experiments/comparison_table.py "$kept" ;;
-  *) echo "unknown action '$action' (train, eval, save, table)" >&2; exit 2 ;;
+  *) echo "unknown action '$action' (train, eval, sweep, save, table)" >&2; exit 2 ;;
 esac

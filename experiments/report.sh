@@ -5,6 +5,8 @@
 #                                 tables once evaluated
 #   results/report/comparison_flat/  experiment A's training curves, and beside its runs
 #                                 results/algorithm_comparison/flat/{table.md,curves.png} (the evaluations)
+#   results/report/comparison_rough/ the same on rough terrain, with the risk sweeps of
+#                                 `algorithm_comparison.sh sweep rough` (experiment B)
 #   experiments/report.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,6 +25,8 @@ report results/report/risky_bridge "dppo: risky_bridge (DPPO-Wang, 10 seeds)" \
 report results/report/rough "dppo: the quadruped on rough terrain" results/locomotion_rough
 report results/report/comparison_flat "dppo: experiment A on flat ground (one budget)" \
   results/algorithm_comparison/flat
+report results/report/comparison_rough "dppo: experiments A and B on rough terrain (one budget)" \
+  results/algorithm_comparison/rough
 for terrain in flat rough; do
   if [ -d "results/algorithm_comparison/$terrain" ]; then
     /usr/bin/python3 experiments/comparison_table.py "results/algorithm_comparison/$terrain" > /dev/null
