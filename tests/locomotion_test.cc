@@ -337,6 +337,36 @@ TEST(LocomotionEnv, SpecsAndEpisodeMetrics) {
   EXPECT_EQ(world->models.size(), 17u);  // nominal + 16 randomised
 }
 
+// The share of steps whose physics dropped contacts (the model's nconmax / njmax were full) is an
+// episode metric: none for a robot standing on the terrain; every step from touch-down on once the
+// contact buffer holds fewer contacts than its four feet make.
+TEST(LocomotionEnv, ContactOverflowIsCountedPerStep) {
+  TrainConfig config;
+  config.task = "locomotion_rough";
+  config.locomotion.terrain = small_terrain();
+  const auto overflow = [&](int nconmax) {
+    auto world = make_locomotion_world(config, {true, 0.0}, true);
+    for (auto& model : world->models) model->nconmax = nconmax;
+    const auto spec = locomotion_spec(*world);
+    const auto column =
+        std::find(spec.episode_metrics.begin(), spec.episode_metrics.end(), "contact_overflow") -
+        spec.episode_metrics.begin();
+    EXPECT_LT(column, static_cast<long>(spec.episode_metrics.size()));
+    LocomotionEnv env(world, 0);
+    Rng rng(1);
+    env.reset(rng);
+    const float zero[kNumJoints] = {};
+    bool fell = false;  // with too few contacts the robot sinks: an overflow at every step
+    for (int step = 0; step < 50 && !fell; ++step) fell = env.step(zero, rng).terminated;
+    EXPECT_EQ(fell, nconmax < 4);
+    std::vector<double> metrics(spec.episode_metrics.size());
+    env.episode_metrics(metrics.data());
+    return metrics.at(column);
+  };
+  EXPECT_EQ(overflow(40), 0.0);  // anymal_c.xml's
+  EXPECT_GT(overflow(2), 0.8);   // every step but the first, when it touches down (8 of 9 here)
+}
+
 TEST(LocomotionConfig, BadValuesNameTheKey) {
   TrainConfig config;
   EXPECT_THROW(apply_override(config, "locomotion.terrain.type=lava"), ConfigError);

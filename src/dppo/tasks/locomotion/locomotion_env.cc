@@ -65,6 +65,7 @@ void LocomotionEnv::reset(Rng& rng) {
   actions_ = last_actions_ = torques_ = {};
   contacts_.reset();
   base_contact_ = unstable_ = false;
+  overflow_steps_ = 0;
   lin_vel_error_sum_ = ang_vel_error_sum_ = original_return_ = 0;
   std::fill(term_sums_.begin(), term_sums_.end(), 0.0);
   for (int j = 0; j < kNumJoints; ++j) last_dof_vel_[j] = data_->qvel[6 + j];
@@ -136,6 +137,7 @@ void LocomotionEnv::simulate(const float* action) {
   }
   double error[kNumJoints], velocity[kNumJoints], tau[kNumJoints];
   const int bad_before = data_->warning[mjWARN_BADQACC].number;
+  const int full_before = buffer_full_warnings();
   for (int k = 0; k < control.decimation; ++k) {
     for (int j = 0; j < kNumJoints; ++j) {
       error[j] = pose[j] + control.action_scale * actions_[j] - data_->qpos[7 + j];
@@ -148,11 +150,17 @@ void LocomotionEnv::simulate(const float* action) {
     }
     mj_step(model_, data_.get());
   }
+  // contacts or constraints that did not fit nconmax / njmax (anymal_c.xml) were dropped
+  overflow_steps_ += buffer_full_warnings() > full_before;
   // MuJoCo resets the data on a bad acceleration; either way the episode is unusable
   unstable_ = data_->warning[mjWARN_BADQACC].number != bad_before;
   for (int k = 0; k < model_->nv && !unstable_; ++k) {
     unstable_ = !std::isfinite(data_->qvel[k]) || std::abs(data_->qvel[k]) > 1e3;
   }
+}
+
+int LocomotionEnv::buffer_full_warnings() const {
+  return data_->warning[mjWARN_CONTACTFULL].number + data_->warning[mjWARN_CNSTRFULL].number;
 }
 
 void LocomotionEnv::fill_base_state(RewardState& state) const {
@@ -276,10 +284,11 @@ void LocomotionEnv::episode_metrics(double* out) const {
   out[2] = ang_vel_error_sum_ / steps;
   out[3] = base_contact_;
   out[4] = unstable_;
+  out[5] = overflow_steps_ / steps;
   // per-term sums per second of the full episode length (legged_gym's episode/rew_ logs)
-  out[5] = original_return_;
+  out[6] = original_return_;
   for (size_t k = 0; k < term_sums_.size(); ++k)
-    out[6 + k] = term_sums_[k] / config_.episode_length;
+    out[7 + k] = term_sums_[k] / config_.episode_length;
 }
 
 }  // namespace dppo

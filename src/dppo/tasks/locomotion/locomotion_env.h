@@ -89,6 +89,7 @@ class LocomotionEnv final : public Env {
   void spawn(Rng& rng);
   void resample_command(Rng& rng);
   void simulate(const float* action);
+  int buffer_full_warnings() const;  // MuJoCo's count of full contact / constraint buffers
   RewardState reward_state();
   double reward(const RewardState& state);
   void run_schedules(Rng& rng);
@@ -117,6 +118,7 @@ class LocomotionEnv final : public Env {
   std::array<double, kNumJoints> actions_{}, last_actions_{}, last_dof_vel_{}, torques_{};
   ContactTracker contacts_;
   bool base_contact_ = false, unstable_ = false;
+  int overflow_steps_ = 0;  // policy steps whose physics dropped contacts or constraints
   double lin_vel_error_sum_ = 0, ang_vel_error_sum_ = 0;
   double original_return_ = 0;  // the episode's return under the unshaped reward
   std::vector<double> term_sums_, term_values_;
