@@ -26,11 +26,13 @@ COLUMNS = [("mean_return", "return"), ("lin_vel_error", "lin. vel. error (m/s)")
 
 
 def last_return(rows, iteration):
-    """The training return of the last row at or before `iteration` in which episodes ended
-    (on flat ground episodes end together: some iterations end none)."""
-    for i in sorted((i for i in rows if i <= iteration), reverse=True):
-        if rows[i].get("mean_return") is not None:
-            return rows[i]["mean_return"]
+    """The training return at `iteration`: over the last 100 episodes where the run logged it
+    (recent_return), else of the last row at or before `iteration` in which episodes ended (on
+    flat ground episodes end together: some iterations end none, others only early falls)."""
+    for key in ("recent_return", "mean_return"):
+        for i in sorted((i for i in rows if i <= iteration), reverse=True):
+            if rows[i].get(key) is not None:
+                return rows[i][key]
     return float("nan")
 
 
@@ -81,7 +83,8 @@ def markdown(table):
                      " | ".join(cells) + " |")
     note = ("\nmean ± 95% confidence half-width over seeds [min, max]; the last checkpoint of "
             "each seed, deterministic, neutral beta, original reward; training return: the "
-            "mean episode return of the last iteration (stochastic actions)\n")
+            "mean return of the last 100 episodes (runs that log it) or of the last iteration's "
+            "episodes (stochastic actions)\n")
     return "\n".join(lines) + "\n" + note
 
 

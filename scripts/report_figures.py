@@ -13,7 +13,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 from report_inputs import by_group, mean_and_band  # noqa: E402
 
 TRAINING_PANELS = [
-    ("mean_return", "episode return"), ("mean_length", "episode length (steps)"),
+    ("mean_return", "episode return"), ("recent_return", "episode return, last 100 episodes"),
+    ("mean_length", "episode length (steps)"),
     ("termination_rate", "early terminations"), ("episode/terrain_level", "terrain level"),
     ("value_loss", "value loss"), ("kl", "KL"), ("learning_rate", "learning rate"),
     ("steps_per_s", "samples / s"), ("action_std", "action noise std"),

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cli_run.h"
+#include "dppo/runner/metrics_log.h"
 
 namespace {
 
@@ -30,6 +31,22 @@ int count_lines(const fs::path& p) {
 const std::string kTiny =
     "--task risky_bridge --threads 1 --set env.num_envs=16 --set runner.steps_per_env=8 "
     "--set critic.num_quantiles=8 --set policy.actor_hidden=[16] --set policy.critic_hidden=[16] ";
+
+TEST(Metrics, RecentEpisodesKeepTheLastOnes) {
+  dppo::RecentEpisodes recent(3);
+  EXPECT_EQ(recent.count(), 0.0);
+  const auto episode = [](double r, int length) {
+    dppo::EpisodeRecord e;
+    e.episode_return = r, e.length = length;
+    return e;
+  };
+  recent.add({episode(1, 10), episode(2, 20)});
+  EXPECT_EQ(recent.return_sum(), 3.0);
+  recent.add({episode(3, 30), episode(4, 40), episode(5, 50)});  // 1 and 2 drop out
+  EXPECT_EQ(recent.count(), 3.0);
+  EXPECT_EQ(recent.return_sum(), 12.0);
+  EXPECT_EQ(recent.length_sum(), 120.0);
+}
 
 TEST(Cli, TrainsResumesAndEvaluates) {
   const auto dir = fresh_dir("train");

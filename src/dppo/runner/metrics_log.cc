@@ -67,6 +67,25 @@ EpisodeSummary summarize(const std::vector<EpisodeRecord>& episodes, size_t num_
   return s;
 }
 
+void RecentEpisodes::add(const std::vector<EpisodeRecord>& episodes) {
+  for (const auto& e : episodes) {
+    kept_.emplace_back(e.episode_return, e.length);
+    if (kept_.size() > capacity_) kept_.pop_front();
+  }
+}
+
+double RecentEpisodes::return_sum() const {
+  double sum = 0;
+  for (const auto& [r, l] : kept_) sum += r;
+  return sum;
+}
+
+double RecentEpisodes::length_sum() const {
+  double sum = 0;
+  for (const auto& [r, l] : kept_) sum += l;
+  return sum;
+}
+
 std::string format_duration(double seconds) {
   const long s = std::lround(std::max(0.0, seconds));
   char text[32];

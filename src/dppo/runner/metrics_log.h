@@ -1,6 +1,7 @@
 // Per-iteration metrics as JSON lines, and summaries of finished episodes.
 #pragma once
 
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -46,6 +47,23 @@ struct EpisodeSummary {
   std::vector<double> metrics;  // means of the task's episode metrics
 };
 EpisodeSummary summarize(const std::vector<EpisodeRecord>& episodes, size_t num_metrics);
+
+// The returns and lengths of the last `capacity` finished episodes (rsl_rl logs its mean reward
+// over the last 100): a training curve that does not swing with which episodes end in one
+// iteration (after a reset or a resume, episodes time out together, and the iterations between
+// end only early falls).
+class RecentEpisodes {
+ public:
+  explicit RecentEpisodes(size_t capacity = 100) : capacity_(capacity) {}
+  void add(const std::vector<EpisodeRecord>& episodes);
+  double count() const { return static_cast<double>(kept_.size()); }
+  double return_sum() const;
+  double length_sum() const;
+
+ private:
+  size_t capacity_;
+  std::deque<std::pair<double, double>> kept_;  // (return, length), oldest first
+};
 
 // "1h02m", "3m05s", "12s"
 std::string format_duration(double seconds);

@@ -34,6 +34,8 @@ std::string tensorboard_tag(const std::string& metric) {
   static const std::map<std::string, std::string> tags = {
       {"mean_return", "Train/mean_reward"},
       {"mean_length", "Train/mean_episode_length"},
+      {"recent_return", "Train/mean_reward_last100"},
+      {"recent_length", "Train/mean_episode_length_last100"},
       {"mean_return/time", "Train/mean_reward/time"},  // step = seconds of training
       {"mean_length/time", "Train/mean_episode_length/time"},
       {"termination_rate", "Train/termination_rate"},

@@ -106,6 +106,7 @@ class Loop {
   std::optional<TensorBoardWriter> tensorboard_;
   TrainingState state_;
   double last_mean_return_ = 0;
+  RecentEpisodes recent_;  // the last 100 episodes of this rank
 };
 
 // One rollout: the algorithm acts, the envs step, the algorithm records the outcome.
@@ -254,6 +255,15 @@ void Loop::report(const std::vector<EpisodeRecord>& episodes, const UpdateStats&
       over_ranks(*collective_, summarize(episodes, env_->spec().episode_metrics.size()));
   const UpdateStats mean_stats = over_ranks(*collective_, stats);
   if (summary.episodes > 0) last_mean_return_ = summary.mean_return;
+  recent_.add(episodes);
+  // every rank's last 100 episodes
+  auto recent =
+      torch::tensor({recent_.count(), recent_.return_sum(), recent_.length_sum()}, torch::kFloat64);
+  if (!collective_->alone()) collective_->sum({recent});
+  const double recent_count = recent[0].item<double>();
+  const auto recent_mean = [&](int i) {
+    return recent_count > 0 ? recent[i].item<double>() / recent_count : std::nan("");
+  };
   if (!leader_) return;
   // an iteration in which no episode ended has no episode statistics (null in metrics.jsonl)
   const auto seen = [&](double value) { return summary.episodes > 0 ? value : std::nan(""); };
@@ -267,7 +277,9 @@ void Loop::report(const std::vector<EpisodeRecord>& episodes, const UpdateStats&
       .add("episodes", summary.episodes)
       .add("mean_return", seen(summary.mean_return))
       .add("mean_length", seen(summary.mean_length))
-      .add("termination_rate", seen(summary.termination_rate));
+      .add("termination_rate", seen(summary.termination_rate))
+      .add("recent_return", recent_mean(1))
+      .add("recent_length", recent_mean(2));
   for (const auto& [name, value] : mean_stats) row.add(name, value);
   const auto& names = env_->spec().episode_metrics;
   for (size_t m = 0; m < names.size(); ++m) {
