@@ -20,6 +20,7 @@ struct EvalArgs {
   uint64_t seed = 12345;
   std::string out;
   int threads = 0;
+  bool stochastic = false;
   std::vector<std::string> overrides;
 };
 
@@ -31,7 +32,7 @@ int run_eval(const EvalArgs& args) {
   std::cout << path.string() << ": " << algorithm_name(loaded.config) << " on "
             << loaded.config.task << ", iteration " << loaded.state.iteration << "; "
             << sign_convention(metric) << "\n";
-  const auto rows = risk_sweep(loaded, betas, args.episodes, args.seed);
+  const auto rows = risk_sweep(loaded, betas, args.episodes, args.seed, args.stochastic);
   std::cout << format_table(rows);
   if (!args.out.empty()) write_file_atomically(args.out, to_json(rows));
   return 0;
@@ -55,6 +56,9 @@ void add_eval_command(CLI::App& app) {
   command->add_option("--seed", args->seed, "seed of the evaluation episodes");
   command->add_option("--out", args->out, "also write the table as JSON to this file");
   command->add_option("--threads", args->threads, "threads for env stepping and LibTorch");
+  command->add_flag("--stochastic", args->stochastic,
+                    "draw the actions as in training instead of taking the mean (the default, "
+                    "and the paper's evaluation)");
   command
       ->add_option("--set", args->overrides,
                    "override a key of the run's config for evaluation, e.g. a task parameter")

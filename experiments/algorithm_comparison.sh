@@ -6,7 +6,8 @@
 #       METHOD x seed in SEEDS to ITERATIONS, keep it in results/ after every run; done runs are
 #       skipped
 #   experiments/algorithm_comparison.sh eval   TERRAIN [METHOD...]  evaluate every numbered
-#       checkpoint and the last at the neutral beta (deterministic actions, the original reward)
+#       checkpoint and the last at the neutral beta (deterministic actions, the original reward;
+#       STOCHASTIC=1: the last checkpoint with actions drawn as in training, itN_sampled.json)
 #   experiments/algorithm_comparison.sh sweep  TERRAIN [METHOD...]  the risk sweep of the last
 #       checkpoint at the method's betas (experiment B, the paper's Figure 5): METHOD_seedS.json
 #       beside the seeds, EPISODES episodes per beta (on rough terrain one robot per tile)
@@ -77,6 +78,12 @@ eval_one() {  # learning curve of the evaluation return: every numbered checkpoi
   local run="$runs/$method/seed$seed" keep="$kept/$method/seed$seed"
   restore "$run" "$keep"
   mkdir -p "$keep/eval"
+  if [ "${STOCHASTIC:-0}" = 1 ]; then  # the last checkpoint, actions drawn as in training
+    local json="$keep/eval/it$(iteration_of "$run/metrics.jsonl")_sampled.json"
+    [ -f "$json" ] || $dppo eval --checkpoint "$run/latest.pt" --episodes "$episodes" --stochastic \
+      --betas="$(python3 experiments/neutral_beta.py "$run/config.toml")" --out "$json" > /dev/null
+    return 0
+  fi
   for checkpoint in "$run"/checkpoint_*.pt "$run/latest.pt"; do
     [ -f "$checkpoint" ] || continue
     local it="${checkpoint##*_}"

@@ -36,13 +36,17 @@ def last_return(rows, iteration):
     return float("nan")
 
 
-def seed_results(seed_dir):
-    """[(iteration, samples, training seconds, eval row)] of one seed, by iteration."""
+def seed_results(seed_dir, suffix=""):
+    """[(iteration, samples, training seconds, eval row)] of one seed, by iteration, from
+    eval/itN{suffix}.json (suffix "_sampled": the evaluation with actions drawn as in training)."""
     rows = {int(r["iteration"]): r for r in map(json.loads, (seed_dir / "metrics.jsonl")
                                                 .read_text().splitlines()) if r}
     out = []
-    for path in (seed_dir / "eval").glob("it*.json"):
-        iteration, table = int(path.stem[2:]), json.loads(path.read_text())
+    for path in (seed_dir / "eval").glob("it*%s.json" % suffix):
+        number = path.stem[2:len(path.stem) - len(suffix)]
+        if not number.isdigit():
+            continue
+        iteration, table = int(number), json.loads(path.read_text())
         if table and iteration in rows:
             row = rows[iteration]
             evaluation = dict(table[0], train_return=last_return(rows, iteration))
@@ -55,10 +59,10 @@ def summary(values):
     return {"mean": mean, "ci95": band, "min": min(values), "max": max(values), "n": len(values)}
 
 
-def summarise(root):
+def summarise(root, suffix=""):
     table, curves = {}, {}
     for method_dir in sorted(p for p in root.iterdir() if p.is_dir()):
-        seeds = [seed_results(d) for d in sorted(method_dir.glob("seed*"))
+        seeds = [seed_results(d, suffix) for d in sorted(method_dir.glob("seed*"))
                  if (d / "metrics.jsonl").exists() and (d / "eval").is_dir()]
         seeds = [s for s in seeds if s]
         if not seeds:
@@ -137,6 +141,12 @@ def main():
     if curves:
         plot(curves, root / "curves.png")
     print(text, end="")
+    sampled, _ = summarise(root, "_sampled")
+    if sampled:  # `STOCHASTIC=1 experiments/algorithm_comparison.sh eval`
+        (root / "table_sampled.json").write_text(json.dumps(sampled, indent=2) + "\n")
+        text = markdown(sampled).replace("deterministic, ", "actions drawn as in training, ")
+        (root / "table_sampled.md").write_text(text)
+        print("\nactions drawn as in training:\n" + text, end="")
 
 
 if __name__ == "__main__":

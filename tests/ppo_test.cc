@@ -51,6 +51,20 @@ Rollout three_steps(const PolicyShape& shape, const torch::Tensor& values,
   return r;
 }
 
+// The stochastic evaluation draws actions around the mean with the actor's std: over many draws
+// their mean is the deterministic action and their spread the std.
+TEST(ActorCritic, SampledActionsAreTheGaussianAroundTheMean) {
+  TinyPpo tiny(CriticKind::kExpected);
+  const auto obs = torch::randn({1, 3}).expand({20000, 3});
+  auto generator = at::make_generator<at::CPUGeneratorImpl>(5);
+  torch::NoGradGuard no_grad;
+  const auto drawn = tiny.policy->sampled_action(obs, generator);
+  const auto mean = tiny.policy->deterministic_action(obs.slice(0, 0, 1));
+  const auto std = tiny.policy->actor->std();
+  EXPECT_TRUE(torch::allclose(drawn.mean(0), mean[0], 0, 0.03)) << drawn.mean(0) << mean[0];
+  EXPECT_TRUE(torch::allclose(drawn.std(0), std, 0.03)) << drawn.std(0) << std;
+}
+
 TEST(Ppo, ExpectedCriticTargetsAreGaeOfTheValuesPlusTheValues) {
   TinyPpo s(CriticKind::kExpected);
   Rollout r = three_steps(s.shape, column({0.5, 1.0, 1.5}).unsqueeze(-1),

@@ -1,5 +1,6 @@
 #include "dppo/eval/risk_sweep.h"
 
+#include <ATen/CPUGeneratorImpl.h>
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -21,8 +22,9 @@ struct Episodes {
   std::vector<EpisodeRecord> records;
 };
 
-// One episode per env of the deterministic policy at a fixed beta.
-Episodes run_episodes(LoadedPolicy& loaded, double beta, int episodes, uint64_t seed) {
+// One episode per env of the policy (its mean action, or actions drawn) at a fixed beta.
+Episodes run_episodes(LoadedPolicy& loaded, double beta, int episodes, uint64_t seed,
+                      bool stochastic) {
   torch::NoGradGuard no_grad;
   auto env = make_task(loaded.config, {true, beta}, episodes);
   // the penalty curriculum where training left it, not at its start
@@ -32,10 +34,12 @@ Episodes run_episodes(LoadedPolicy& loaded, double beta, int episodes, uint64_t 
   std::vector<EpisodeRecord> first(episodes);
   std::vector<bool> finished(episodes, false);
   int remaining = episodes;
+  auto generator = at::make_generator<at::CPUGeneratorImpl>(seed);
   while (remaining > 0) {
-    const auto raw = view_rows(env->obs(), episodes, spec.num_obs);
-    const auto actions =
-        loaded.policy->deterministic_action(loaded.policy->normalize(raw)).contiguous();
+    const auto obs = loaded.policy->normalize(view_rows(env->obs(), episodes, spec.num_obs));
+    const auto actions = (stochastic ? loaded.policy->sampled_action(obs, generator)
+                                     : loaded.policy->deterministic_action(obs))
+                             .contiguous();
     env->step({actions.data_ptr<float>(), static_cast<size_t>(actions.numel())});
     for (auto& e : env->take_finished_episodes()) {
       if (finished[e.env]) continue;
@@ -134,14 +138,15 @@ std::vector<double> default_sweep_betas(const TrainConfig& config) {
 }
 
 std::vector<RiskSweepRow> risk_sweep(LoadedPolicy& loaded, const std::vector<double>& betas,
-                                     int episodes, uint64_t seed) {
+                                     int episodes, uint64_t seed, bool stochastic) {
   std::vector<RiskSweepRow> rows;
   for (double beta : betas) {
     // the same seed for every beta: differences come from the policy, not from the gusts drawn
-    const auto [spec, records] = run_episodes(loaded, beta, episodes, seed);
+    const auto [spec, records] = run_episodes(loaded, beta, episodes, seed, stochastic);
     const bool has_beta = spec.beta_column >= 0;
     const double shown = has_beta ? beta : neutral_beta(loaded.config.risk.metric);
     rows.push_back(make_row(loaded.config, shown, spec, records));
+    rows.back().stochastic = stochastic;
     if (!has_beta) break;  // a task without beta: one row says it all
   }
   return rows;
@@ -178,6 +183,7 @@ std::string to_json(const std::vector<RiskSweepRow>& rows) {
     Json row = {{"algorithm", r.algorithm},
                 {"metric", r.metric},
                 {"beta", r.beta},
+                {"actions", r.stochastic ? "sampled" : "mean"},
                 {"episodes", r.episodes},
                 {"mean_return", r.mean_return},
                 {"training_return", r.training_return},

@@ -15,6 +15,7 @@ struct RiskSweepRow {
   std::string algorithm;  // ppo, dppo-wang, dppo-cvar, ppo1, ...
   std::string metric;     // the risk metric beta belongs to
   double beta = 0;
+  bool stochastic = false;  // actions drawn as in training ("sampled"), not the mean
   int64_t episodes = 0;
   double mean_return = 0;      // of the task's return metric (the unshaped reward), else the reward
   double training_return = 0;  // of the reward the policy was trained on (PPO1 / PPO2: shaped)
@@ -37,8 +38,10 @@ std::string algorithm_name(const TrainConfig& config);
 // -0.125, 0, 0.125, 0.25}).
 std::vector<double> default_sweep_betas(const TrainConfig& config);
 
+// stochastic: actions drawn as in training instead of the mean (the paper's evaluation, and
+// the default, is deterministic)
 std::vector<RiskSweepRow> risk_sweep(LoadedPolicy& loaded, const std::vector<double>& betas,
-                                     int episodes, uint64_t seed);
+                                     int episodes, uint64_t seed, bool stochastic = false);
 
 std::string format_table(const std::vector<RiskSweepRow>& rows);
 std::string to_json(const std::vector<RiskSweepRow>& rows);

@@ -34,6 +34,17 @@ torch::Tensor ActorCriticImpl::deterministic_action(const torch::Tensor& obs) {
   return shape_.squashed() ? shape_.action_limit * torch::tanh(mean) : mean;
 }
 
+torch::Tensor ActorCriticImpl::sampled_action(const torch::Tensor& obs,
+                                              torch::Generator& generator) {
+  if (!shape_.squashed()) {
+    const auto mean = actor->mean(obs);
+    return mean + actor->std() * torch::randn(mean.sizes(), generator, mean.options());
+  }
+  const auto [mean, log_std] = actor->mean_and_log_std(obs);
+  const auto noise = torch::randn(mean.sizes(), generator, mean.options());
+  return shape_.action_limit * torch::tanh(mean + log_std.exp() * noise);
+}
+
 torch::Tensor ActorCriticImpl::critic_values(const torch::Tensor& obs) {
   if (shape_.squashed()) return q_values(obs, torch::tanh(actor->mean(obs)));
   return critic->forward(obs.index_select(1, critic_columns_));

@@ -32,6 +32,8 @@ class ActorCriticImpl : public torch::nn::Module {
   void update_normalizer(const torch::Tensor& raw_obs);   // no-op when normalisation is off
   // the action the policy takes deterministically (eval, export, play): the mean, squashed by SAC
   torch::Tensor deterministic_action(const torch::Tensor& obs);
+  // an action drawn as in training (the Gaussian around the mean; SAC's squashed after the draw)
+  torch::Tensor sampled_action(const torch::Tensor& obs, torch::Generator& generator);
   // V(s) [B, critic_outputs]; a Q critic is evaluated at the deterministic action
   torch::Tensor critic_values(const torch::Tensor& obs);
   // Q(s, a) of a squashed policy for normalised obs and squashed actions in [-1, 1]
