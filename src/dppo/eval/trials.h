@@ -49,8 +49,8 @@ struct RobotView {
   const SpawnPose& scene_start;  // where the scene puts its robots, obstacles are placed from it
 };
 
-// Runs the trials of `setup`; after every policy step, watch(robot, view, record) updates that
-// robot's record (tried / succeeded); falls and success times are kept here.
+// Runs the trials of `setup`; after every policy step, watch(view, record) updates each robot's
+// record (tried / succeeded) until it succeeds or falls; falls and success times are kept here.
 using TrialWatcher = std::function<void(const RobotView&, TrialRecord&)>;
 std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher& watch);
 
