@@ -78,10 +78,13 @@ eval_one() {  # learning curve of the evaluation return: every numbered checkpoi
   local run="$runs/$method/seed$seed" keep="$kept/$method/seed$seed"
   restore "$run" "$keep"
   mkdir -p "$keep/eval"
+  local spread=()  # on rough terrain one robot per tile: the episodes cover every level and type
+  [ "$terrain" = rough ] && spread=(--set locomotion.eval_robots_per_tile=1)
   if [ "${STOCHASTIC:-0}" = 1 ]; then  # the last checkpoint, actions drawn as in training
     local json="$keep/eval/it$(iteration_of "$run/metrics.jsonl")_sampled.json"
     [ -f "$json" ] || $dppo eval --checkpoint "$run/latest.pt" --episodes "$episodes" --stochastic \
-      --betas="$(python3 experiments/neutral_beta.py "$run/config.toml")" --out "$json" > /dev/null
+      --betas="$(python3 experiments/neutral_beta.py "$run/config.toml")" "${spread[@]}" \
+      --out "$json" > /dev/null
     return 0
   fi
   for checkpoint in "$run"/checkpoint_*.pt "$run/latest.pt"; do
@@ -91,7 +94,8 @@ eval_one() {  # learning curve of the evaluation return: every numbered checkpoi
     [ "$checkpoint" = "$run/latest.pt" ] && it="$(iteration_of "$run/metrics.jsonl")"
     local json="$keep/eval/it$it.json"
     [ -f "$json" ] || $dppo eval --checkpoint "$checkpoint" --episodes "$episodes" \
-      --betas="$(python3 experiments/neutral_beta.py "$run/config.toml")" --out "$json" > /dev/null
+      --betas="$(python3 experiments/neutral_beta.py "$run/config.toml")" "${spread[@]}" \
+      --out "$json" > /dev/null
   done
 }
 
@@ -101,9 +105,9 @@ sweep_one() {  # the risk sweep (every beta the method reports) of the last chec
   local table="$kept/$method/${method}_seed$seed.json"  # named for the report's groups
   restore "$run" "$keep"
   [ -f "$table" ] && return 0
-  local per_tile=()
-  [ "$terrain" = rough ] && per_tile=(--set locomotion.eval_robots_per_tile=1)
-  $dppo eval --checkpoint "$run/latest.pt" --episodes "$episodes" "${per_tile[@]}" \
+  local spread=()
+  [ "$terrain" = rough ] && spread=(--set locomotion.eval_robots_per_tile=1)
+  $dppo eval --checkpoint "$run/latest.pt" --episodes "$episodes" "${spread[@]}" \
     --out "$table.tmp" > /dev/null
   mv "$table.tmp" "$table"
 }
