@@ -6,7 +6,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dppo/eval/risk_sweep.h"
 #include "dppo/tasks/locomotion/scenes.h"
 #include "dppo/util/json.h"
 
@@ -83,8 +82,7 @@ std::vector<CourseRow> course_experiment(const CourseOptions& options) {
   if (routes.empty()) {
     for (const auto& route : course_routes()) routes.push_back(&route);
   }
-  std::vector<double> betas = options.betas;
-  if (betas.empty()) betas = default_sweep_betas(load_policy(options.checkpoint).config);
+  const auto betas = trial_betas(options.checkpoint, options.betas);
   std::vector<CourseRow> rows;
   for (const CourseRoute* route : routes) {
     for (double beta : betas) rows.push_back(run_route(options, *route, beta));

@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <sstream>
 
-#include "dppo/eval/risk_sweep.h"
 #include "dppo/util/json.h"
 
 namespace dppo {
@@ -37,8 +36,7 @@ StepUpRow run_height(const StepUpOptions& options, double height, double beta) {
 }  // namespace
 
 std::vector<StepUpRow> step_up_experiment(const StepUpOptions& options) {
-  std::vector<double> betas = options.betas;
-  if (betas.empty()) betas = default_sweep_betas(load_policy(options.checkpoint).config);
+  const auto betas = trial_betas(options.checkpoint, options.betas);
   std::vector<StepUpRow> rows;
   for (double height : options.heights) {
     for (double beta : betas) rows.push_back(run_height(options, height, beta));

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "dppo/eval/play_session.h"
+#include "dppo/eval/risk_sweep.h"
 
 namespace dppo {
 
@@ -58,6 +59,10 @@ std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher&
     }
   }
   return records;
+}
+
+std::vector<double> trial_betas(const std::string& checkpoint, const std::vector<double>& betas) {
+  return betas.empty() ? default_sweep_betas(load_policy(checkpoint).config) : betas;
 }
 
 std::vector<SpawnPose> spread_starts(int trials, double back, double across, uint64_t seed) {

@@ -54,6 +54,9 @@ struct RobotView {
 using TrialWatcher = std::function<void(const RobotView&, TrialRecord&)>;
 std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher& watch);
 
+// The betas to run: `betas`, or where empty the ones the checkpoint's method reports.
+std::vector<double> trial_betas(const std::string& checkpoint, const std::vector<double>& betas);
+
 // Trials' start offsets: `trials` robots up to `back` m behind the start, across [-across,
 // across] m, heading within +-0.2 rad of +x.
 std::vector<SpawnPose> spread_starts(int trials, double back, double across, uint64_t seed);
