@@ -49,6 +49,8 @@ std::string tensorboard_tag(const std::string& metric) {
       {"action_std", "Policy/mean_noise_std"},
       {"steps_per_s", "Perf/total_fps"},
       {"update_s", "Perf/learning_time"},
+      {"collect_cores", "Perf/collection_cores"},
+      {"update_cores", "Perf/learning_cores"},
       {"elapsed_s", "Perf/elapsed_time"},
       {"total_steps", "Perf/total_steps"},
   };

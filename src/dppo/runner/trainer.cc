@@ -2,7 +2,6 @@
 
 #include <torch/torch.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -19,13 +18,12 @@
 #include "dppo/runner/run_lock.h"
 #include "dppo/runner/tensorboard_writer.h"
 #include "dppo/tasks/registry.h"
+#include "dppo/util/cpu_time.h"
 #include "dppo/util/files.h"
 
 namespace dppo {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 // The episodes that ended on every rank in one summary.
 EpisodeSummary over_ranks(Collective& collective, EpisodeSummary s) {
@@ -94,7 +92,7 @@ class Loop {
   UpdateStats update();
   void save(const std::filesystem::path& path);
   void report(const std::vector<EpisodeRecord>& episodes, const UpdateStats& stats,
-              double iteration_seconds, double update_seconds);
+              const PhaseTime& collection, const PhaseTime& update);
 
   TrainConfig config_;
   TrainOptions options_;
@@ -215,21 +213,22 @@ TrainResult Loop::run() {
   if (leader_ && options_.print_progress && !summary.empty()) std::printf("%s\n", summary.c_str());
   TrainResult result;
   while (state_.iteration < config_.runner.iterations) {
-    const auto start = Clock::now();
+    const PhaseClock start;
     std::vector<EpisodeRecord> episodes;
     if (!collect(episodes)) {
       result.interrupted = true;
       break;
     }
-    const auto update_start = Clock::now();
+    const PhaseClock update_start;
     const UpdateStats stats = update();
-    const auto end = Clock::now();
+    const PhaseClock end;
     ++state_.iteration;
     check_ranks_agree("after iteration " + std::to_string(state_.iteration));
     state_.total_steps += samples_per_iteration();
-    const double seconds = std::chrono::duration<double>(end - start).count();
-    state_.elapsed_seconds += seconds;
-    report(episodes, stats, seconds, std::chrono::duration<double>(end - update_start).count());
+    const PhaseTime collection = between(start, update_start),
+                    learning = between(update_start, end);
+    state_.elapsed_seconds += collection.seconds + learning.seconds;
+    report(episodes, stats, collection, learning);
     // the numbered checkpoint before latest.pt: a kill between them repeats the iteration
     state_.env_state = curriculum_of_every_rank();
     const bool last = state_.iteration == config_.runner.iterations;
@@ -250,7 +249,7 @@ TrainResult Loop::run() {
 }
 
 void Loop::report(const std::vector<EpisodeRecord>& episodes, const UpdateStats& stats,
-                  double iteration_seconds, double update_seconds) {
+                  const PhaseTime& collection, const PhaseTime& update) {
   const EpisodeSummary summary =
       over_ranks(*collective_, summarize(episodes, env_->spec().episode_metrics.size()));
   const UpdateStats mean_stats = over_ranks(*collective_, stats);
@@ -267,13 +266,17 @@ void Loop::report(const std::vector<EpisodeRecord>& episodes, const UpdateStats&
   if (!leader_) return;
   // an iteration in which no episode ended has no episode statistics (null in metrics.jsonl)
   const auto seen = [&](double value) { return summary.episodes > 0 ? value : std::nan(""); };
+  const double iteration_seconds = collection.seconds + update.seconds;
   const double steps_per_second = samples_per_iteration() / iteration_seconds;
   MetricsRow row;
   row.add("iteration", state_.iteration)
       .add("total_steps", state_.total_steps)
       .add("elapsed_s", state_.elapsed_seconds)
       .add("steps_per_s", steps_per_second)
-      .add("update_s", update_seconds)
+      .add("update_s", update.seconds)
+      // the cores each phase kept busy (this rank's process): what overlapping them could gain
+      .add("collect_cores", collection.cores)
+      .add("update_cores", update.cores)
       .add("episodes", summary.episodes)
       .add("mean_return", seen(summary.mean_return))
       .add("mean_length", seen(summary.mean_length))
