@@ -16,7 +16,8 @@
 # TERRAIN: flat | rough (configs/TERRAIN/METHOD.toml). METHOD defaults to dppo ppo dsac.
 # Environment: SEEDS (default "1 2 3"), ITERATIONS (default 150: the budget of README's
 # "Experiment A"), EPISODES (default 100), JOBS (runs at a time, default 2, each with
-# THREADS threads, default 2 / JOBS; a run's output goes to its run directory's train.log), DPPO
+# THREADS threads, default 2 / JOBS, which evaluations use too; a run's output goes to its run
+# directory's train.log), DPPO
 # (the binary, default build/dppo).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -83,7 +84,7 @@ eval_one() {  # learning curve of the evaluation return: every numbered checkpoi
   if [ "${STOCHASTIC:-0}" = 1 ]; then  # the last checkpoint, actions drawn as in training
     local json="$keep/eval/it$(iteration_of "$run/metrics.jsonl")_sampled.json"
     [ -f "$json" ] || $dppo eval --checkpoint "$run/latest.pt" --episodes "$episodes" --stochastic \
-      --betas="$(python3 experiments/neutral_beta.py "$run/config.toml")" "${spread[@]}" \
+      --betas="$(python3 experiments/neutral_beta.py "$run/config.toml")" "${spread[@]}" --threads "$threads" \
       --out "$json" > /dev/null
     return 0
   fi
@@ -94,7 +95,7 @@ eval_one() {  # learning curve of the evaluation return: every numbered checkpoi
     [ "$checkpoint" = "$run/latest.pt" ] && it="$(iteration_of "$run/metrics.jsonl")"
     local json="$keep/eval/it$it.json"
     [ -f "$json" ] || $dppo eval --checkpoint "$checkpoint" --episodes "$episodes" \
-      --betas="$(python3 experiments/neutral_beta.py "$run/config.toml")" "${spread[@]}" \
+      --betas="$(python3 experiments/neutral_beta.py "$run/config.toml")" "${spread[@]}" --threads "$threads" \
       --out "$json" > /dev/null
   done
 }
@@ -107,7 +108,7 @@ sweep_one() {  # the risk sweep (every beta the method reports) of the last chec
   [ -f "$table" ] && return 0
   local spread=()
   [ "$terrain" = rough ] && spread=(--set locomotion.eval_robots_per_tile=1)
-  $dppo eval --checkpoint "$run/latest.pt" --episodes "$episodes" "${spread[@]}" \
+  $dppo eval --checkpoint "$run/latest.pt" --episodes "$episodes" "${spread[@]}" --threads "$threads" \
     --out "$table.tmp" > /dev/null
   mv "$table.tmp" "$table"
 }
