@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The risky_bridge recipe over seeds: DPPO-Wang (configs/risky_bridge_wang.toml, not tuned per
-# seed) trained on seeds 1..N with one thread each, two at a time, each evaluated over 2000
+# seed) trained on seeds 1..N with one thread each, JOBS at a time (default 2), each evaluated over 2000
 # episodes per beta and checked against the target. Resumable: a trained seed is not trained
 # again, an evaluated one not evaluated again. Results (tables, trimmed metrics) go to
 # results/risky_bridge_seeds/.
@@ -11,6 +11,7 @@ seeds="${1:-10}"
 runs="${2:-runs/risky_bridge_seeds}"
 results=results/risky_bridge_seeds
 dppo="${DPPO:-build/dppo}"
+jobs="${JOBS:-2}"
 mkdir -p "$runs" "$results"
 
 one_seed() {
@@ -29,9 +30,8 @@ one_seed() {
   mv "$results/wang_seed$s.json.tmp" "$results/wang_seed$s.json"
 }
 
-for ((s = 1; s <= seeds; s += 2)); do
-  one_seed "$s" &
-  [ $((s + 1)) -le "$seeds" ] && one_seed $((s + 1)) &
+for ((s = 1; s <= seeds; s += jobs)); do
+  for ((t = s; t < s + jobs && t <= seeds; ++t)); do one_seed "$t" & done
   wait
 done
 python3 experiments/check_risk_table.py "$results"/wang_seed*.json | tee "$results/summary.txt"

@@ -98,6 +98,17 @@ TEST_F(RiskyBridgeTest, TheEdgeIsFastAndFarFromItIsSlow) {
   EXPECT_EQ(far.metrics[2], 1);
 }
 
+// Between, the speed factor is 1 - (1 - slow) (y / gust_push)^speed_exponent: at 0.5 m the step
+// beside the pit is 0.25 x 0.875 = 7/32 m with the exponent 2 (2 m in 10 steps) and 0.25 x 0.75
+// = 3/16 m with 1 (11 steps), all exact in binary
+TEST_F(RiskyBridgeTest, SpeedRisesTowardTheEdgeByTheExponent) {
+  config.gust_probability = 0;
+  config.speed_exponent = 2;
+  EXPECT_EQ(walk_straight(config, 0.5, rng).steps, 8 + 10 + 8);
+  config.speed_exponent = 1;
+  EXPECT_EQ(walk_straight(config, 0.5, rng).steps, 8 + 11 + 8);
+}
+
 TEST_F(RiskyBridgeTest, GustsPushEdgeWalkersIntoThePitButNotDistantOnes) {
   config.gust_probability = 1;
   const Walk edge = walk_straight(config, 0.1, rng);

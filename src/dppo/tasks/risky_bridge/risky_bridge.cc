@@ -39,10 +39,11 @@ bool RiskyBridgeEnv::beside_pit() const {
 
 bool RiskyBridgeEnv::on_bridge() const { return beside_pit() && y_ < config_.bridge_width; }
 
-// full speed at the edge, falling linearly to slow_speed at gust_push from it
+// full speed at the edge, falling to slow_speed at gust_push from it
 double RiskyBridgeEnv::speed_factor() const {
   if (!beside_pit()) return 1.0;
-  const double closeness = std::max(0.0, 1.0 - y_ / config_.gust_push);
+  const double distance = std::clamp(y_ / config_.gust_push, 0.0, 1.0);
+  const double closeness = 1.0 - std::pow(distance, config_.speed_exponent);
   return config_.slow_speed + (1.0 - config_.slow_speed) * closeness;
 }
 

@@ -11,6 +11,8 @@ std::vector<Field> risky_bridge_fields(RiskyBridgeConfig& rb) {
       {"risky_bridge.bridge_width", &rb.bridge_width, "m, the fast strip along the edge", 0, 1000},
       {"risky_bridge.max_step", &rb.max_step, "m, largest move per step", 1e-3, 100},
       {"risky_bridge.slow_speed", &rb.slow_speed, "speed factor far from the edge", 0.01, 1},
+      {"risky_bridge.speed_exponent", &rb.speed_exponent,
+       "shape of the speed rise toward the edge (1 = linear)", 1, 100},
       {"risky_bridge.gust_probability", &rb.gust_probability, "gust chance per step beside the pit",
        0, 1},
       {"risky_bridge.gust_push", &rb.gust_push, "m, largest push of a gust toward the pit", 1e-3,

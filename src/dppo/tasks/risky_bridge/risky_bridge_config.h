@@ -14,7 +14,11 @@ struct RiskyBridgeConfig {
   double walkway_width = 2.0;  // m, walkable y in [0, walkway_width]
   double bridge_width = 0.5;   // m, the fast strip along the pit edge: "taking the bridge"
   double max_step = 0.25;      // m per step at full speed (action clipped to [-1, 1]^2, norm 1)
-  double slow_speed = 0.5;     // speed factor at gust_push or more from the edge (linear closer)
+  double slow_speed = 0.5;     // speed factor at gust_push or more from the edge
+  // closer, the speed factor is slow + (1 - slow) (1 - (y / gust_push)^speed_exponent): at 2 the
+  // speed stops rising near the edge, so each risk level has its own distance from it (at 1, the
+  // earlier profile, every seeking beta walks on the edge itself and their fall rates tie)
+  double speed_exponent = 2.0;
   double gust_probability = 0.04;       // per step beside the pit
   double gust_push = 1.0;               // m, a gust pushes toward the pit by U(0, gust_push)
   double start_y = 1.0;                 // m
