@@ -32,6 +32,10 @@ episodes="${EPISODES:-100}"
 jobs="${JOBS:-2}"
 threads="${THREADS:-$((2 / jobs > 0 ? 2 / jobs : 1))}"
 dppo="${DPPO:-build/dppo}"
+# every evaluation's episodes and threads; on rough terrain one robot per tile, so that the
+# episodes cover every level and type
+eval_options=(--episodes "$episodes" --threads "$threads")
+[ "$terrain" = rough ] && eval_options+=(--set locomotion.eval_robots_per_tile=1)
 runs="runs/experiments/algorithm_comparison/$terrain"
 kept="results/algorithm_comparison/$terrain"
 
@@ -78,14 +82,14 @@ eval_one() {  # learning curve of the evaluation return: every numbered checkpoi
   local method="$1" seed="$2"
   local run="$runs/$method/seed$seed" keep="$kept/$method/seed$seed"
   restore "$run" "$keep"
+  [ -f "$run/config.toml" ] || return 0  # never trained
   mkdir -p "$keep/eval"
-  local spread=()  # on rough terrain one robot per tile: the episodes cover every level and type
-  [ "$terrain" = rough ] && spread=(--set locomotion.eval_robots_per_tile=1)
+  local neutral
+  neutral="--betas=$(python3 experiments/neutral_beta.py "$run/config.toml")"
   if [ "${STOCHASTIC:-0}" = 1 ]; then  # the last checkpoint, actions drawn as in training
     local json="$keep/eval/it$(iteration_of "$run/metrics.jsonl")_sampled.json"
-    [ -f "$json" ] || $dppo eval --checkpoint "$run/latest.pt" --episodes "$episodes" --stochastic \
-      --betas="$(python3 experiments/neutral_beta.py "$run/config.toml")" "${spread[@]}" --threads "$threads" \
-      --out "$json" > /dev/null
+    [ -f "$json" ] || $dppo eval --checkpoint "$run/latest.pt" --stochastic "$neutral" \
+      "${eval_options[@]}" --out "$json" > /dev/null
     return 0
   fi
   for checkpoint in "$run"/checkpoint_*.pt "$run/latest.pt"; do
@@ -94,8 +98,7 @@ eval_one() {  # learning curve of the evaluation return: every numbered checkpoi
     it="${it%.pt}"
     [ "$checkpoint" = "$run/latest.pt" ] && it="$(iteration_of "$run/metrics.jsonl")"
     local json="$keep/eval/it$it.json"
-    [ -f "$json" ] || $dppo eval --checkpoint "$checkpoint" --episodes "$episodes" \
-      --betas="$(python3 experiments/neutral_beta.py "$run/config.toml")" "${spread[@]}" --threads "$threads" \
+    [ -f "$json" ] || $dppo eval --checkpoint "$checkpoint" "$neutral" "${eval_options[@]}" \
       --out "$json" > /dev/null
   done
 }
@@ -106,10 +109,7 @@ sweep_one() {  # the risk sweep (every beta the method reports) of the last chec
   local table="$kept/$method/${method}_seed$seed.json"  # named for the report's groups
   restore "$run" "$keep"
   [ -f "$table" ] && return 0
-  local spread=()
-  [ "$terrain" = rough ] && spread=(--set locomotion.eval_robots_per_tile=1)
-  $dppo eval --checkpoint "$run/latest.pt" --episodes "$episodes" "${spread[@]}" --threads "$threads" \
-    --out "$table.tmp" > /dev/null
+  $dppo eval --checkpoint "$run/latest.pt" "${eval_options[@]}" --out "$table.tmp" > /dev/null
   mv "$table.tmp" "$table"
 }
 
