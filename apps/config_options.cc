@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "dppo/config/config_file.h"
 #include "dppo/tasks/registry.h"
+#include "dppo/util/threads.h"
 
 namespace dppo::cli {
 
@@ -53,10 +54,8 @@ LoadedPolicy load_for_evaluation(const std::string& path, const std::vector<std:
   auto loaded = load_policy(path);
   for (const auto& o : overrides) apply_override(loaded.config, o);
   validate(loaded.config);
-  if (threads > 0) {
-    loaded.config.env.num_threads = threads;
-    torch::set_num_threads(threads);
-  }
+  if (threads > 0) loaded.config.env.num_threads = loaded.config.runner.torch_threads = threads;
+  torch::set_num_threads(resolve_threads(loaded.config.runner.torch_threads));
   return loaded;
 }
 

@@ -56,6 +56,8 @@ std::vector<std::string> own_arguments_without_nproc() {
   setenv("RANK", std::to_string(rank).c_str(), 1);
   setenv("LOCAL_RANK", std::to_string(rank).c_str(), 1);
   setenv("WORLD_SIZE", std::to_string(nproc).c_str(), 1);
+  setenv("LOCAL_WORLD_SIZE", std::to_string(nproc).c_str(),
+         1);  // threads = 0: a share of the cores
   setenv("MASTER_ADDR", addr.c_str(), 1);
   setenv("MASTER_PORT", port.c_str(), 1);
   std::vector<char*> argv;

@@ -2,12 +2,13 @@
 
 #include <algorithm>
 
+#include "dppo/util/threads.h"
+
 namespace dppo {
 
 ThreadPool::ThreadPool(int num_threads) {
-  if (num_threads <= 0)
-    num_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  for (int i = 1; i < num_threads; ++i) workers_.emplace_back([this] { work(); });
+  const int count = resolve_threads(num_threads);
+  for (int i = 1; i < count; ++i) workers_.emplace_back([this] { work(); });
 }
 
 ThreadPool::~ThreadPool() {

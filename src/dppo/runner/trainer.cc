@@ -20,6 +20,7 @@
 #include "dppo/tasks/registry.h"
 #include "dppo/util/cpu_time.h"
 #include "dppo/util/files.h"
+#include "dppo/util/threads.h"
 
 namespace dppo {
 
@@ -313,7 +314,7 @@ void Loop::report(const std::vector<EpisodeRecord>& episodes, const UpdateStats&
 
 TrainResult train(const TrainConfig& config, const TrainOptions& options) {
   validate(config);
-  if (config.runner.torch_threads > 0) torch::set_num_threads(config.runner.torch_threads);
+  torch::set_num_threads(resolve_threads(config.runner.torch_threads));
   torch::manual_seed(config.seed);  // network initialisation
   Loop loop(config, options);
   return loop.run();
