@@ -123,6 +123,8 @@ def main():
         ("reward_terms.png", "Reward terms", lambda p: figures.reward_terms(runs, p)),
         ("risk_sweep.png", "Risk sweep", lambda p: figures.risk_sweep(tables, p)),
         ("step_up.png", "Step-up height sweep", lambda p: figures.step_up(tables, p)),
+        ("step_approach.png", "The critic before the step",
+         lambda p: figures.step_approach(tables, p)),
         ("course.png", "Obstacle course", lambda p: figures.course(tables, p)),
         ("calibration.png", "Calibration", lambda p: figures.calibration(tables, p)),
         ("value_distributions.png", "Value distributions",

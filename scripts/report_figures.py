@@ -185,6 +185,48 @@ def step_up(tables, path):
             "and beta; the band is the binomial 95% interval.")
 
 
+def beta_colour(beta):
+    """Red: risk-averse (Wang beta > 0), blue: risk-seeking, dark grey: neutral."""
+    return "dimgray" if beta == 0 else plt.cm.coolwarm(0.5 + beta / 3.0)
+
+
+def step_approach(tables, path):
+    """The critic 0.6 m before the step: its values against height, and its CDF at 27 / 41 cm."""
+    rows = [r for t in tables if t.kind == "stepup" for r in t.rows if "approach" in r]
+    if not rows:
+        return None
+    heights = sorted({r["step_height"] for r in rows})
+    shown = sorted({min(heights, key=lambda h: abs(h - target)) for target in (0.27, 0.41)})
+    fig, axes = grid(1 + len(shown))
+    for beta in sorted({r["beta"] for r in rows}):
+        cells = sorted((r for r in rows if r["beta"] == beta), key=lambda r: r["step_height"])
+        xs = [100 * r["step_height"] for r in cells]
+        colour = beta_colour(beta)
+        axes[0].plot(xs, [r["approach"]["risk_value"] for r in cells], color=colour, marker=".",
+                     label="beta %+g: risk value" % beta)
+        axes[0].plot(xs, [r["approach"]["mean"] for r in cells], color=colour, linestyle=":")
+        for ax, height in zip(axes[1:], shown):
+            a = next(r["approach"] for r in cells if r["step_height"] == height)
+            q = a["quantiles"]
+            ax.step(q, [(i + 0.5) / len(q) for i in range(len(q))], where="post", color=colour,
+                    linewidth=1.0, label="beta %+g" % beta)
+            ax.axvline(a["risk_value"], color=colour, linewidth=1.5)
+            ax.set_title("%g cm step" % (100 * height))
+            ax.set_xlabel("return")
+            ax.set_ylabel("tau")
+    axes[0].set_title("critic 0.6 m before the step")
+    axes[0].set_xlabel("step height (cm)")
+    axes[0].set_ylabel("value")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    save(fig, axes, path, 6, 90)
+    return ("The critic's value distribution with the base 0.6 m before the step, averaged over "
+            "the trials level by level: left, the risk value the policy optimises (solid) and the "
+            "neutral mean (dotted) against step height; right, the distribution as a CDF at the "
+            "paper's heights with each beta's risk value (the paper's Figure 1, bottom). Red: "
+            "risk-averse, blue: risk-seeking.")
+
+
 COURSE_OUTCOMES = [  # stacked from the bottom: what the trial ended as
     ("success", "success", "tab:green"), ("refusal", "refusal", "tab:gray"),
     ("tried", "failure, standing", "tab:orange"), ("fell", "fell", "tab:red"),
@@ -251,7 +293,7 @@ def value_distributions(tables, path):
         # each beta's own state (trajectories part after step 0) and its risk value
         for d in sorted((d for n, d in shots if n == name and d["step"] == step),
                         key=lambda d: d["beta"]):
-            colour = plt.cm.coolwarm(0.5 + d["beta"] / 3.0)
+            colour = beta_colour(d["beta"])
             q = d["quantiles"]
             ax.step(q, [(i + 0.5) / len(q) for i in range(len(q))], where="post", color=colour,
                     linewidth=1.0, alpha=0.8)

@@ -2,9 +2,11 @@
 // scenes and the step-up experiment.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numeric>
 
 #include "cli_run.h"
 #include "dppo/config/config_file.h"
@@ -237,6 +239,43 @@ TEST(Trials, TallyCountsEachTrialOnceAndFallsAsFailures) {
   EXPECT_DOUBLE_EQ(o.fell, 0.4);
   EXPECT_DOUBLE_EQ(o.mean_success_time, 2.0);
   EXPECT_EQ(tally({}).trials, 0);
+}
+
+TEST(Trials, ApproachValuesAverageQuantilesLevelByLevelAndSplitByFalls) {
+  std::vector<TrialRecord> records(4);
+  records[0].approach = {{1.0, 3.0}, 2.0, 1.5};
+  records[1].approach = {{3.0, 5.0}, 4.0, 3.5};
+  records[1].fell = true;
+  records[2].approach = {{2.0, 7.0}, 4.5, 3.0};
+  // records[3] never reached the approach line
+  const ApproachValues a = tally(records).approach;
+  EXPECT_EQ(a.trials, 3);
+  EXPECT_EQ(a.quantiles, (std::vector<double>{2.0, 5.0}));
+  EXPECT_DOUBLE_EQ(a.mean, 3.5);
+  EXPECT_DOUBLE_EQ(a.risk_value, 8.0 / 3.0);
+  EXPECT_DOUBLE_EQ(*a.mean_fell, 4.0);
+  EXPECT_DOUBLE_EQ(*a.mean_kept, 3.25);
+  EXPECT_FALSE(tally({records[0]}).approach.mean_fell.has_value());
+}
+
+TEST(Trials, TheCriticIsReadOnceWhenTheBasePassesTheApproachLine) {
+  TrialSetup setup{.checkpoint = flat_checkpoint(),
+                   .scene = "step:0.41",
+                   .offsets = spread_starts(3, 1.0, 1.0, 5),
+                   .beta = 1.0,  // Wang: averse, below the mean
+                   .duration = 0.1,
+                   .approach_x = -2.0};  // behind every start: read at the first step
+  const auto records = run_trials(setup, [](const RobotView&, TrialRecord&) {});
+  for (const auto& r : records) {
+    const auto& q = r.approach.quantiles;
+    ASSERT_GT(q.size(), 1u);
+    EXPECT_TRUE(std::is_sorted(q.begin(), q.end()));
+    EXPECT_NEAR(r.approach.mean, std::accumulate(q.begin(), q.end(), 0.0) / q.size(), 1e-9);
+    EXPECT_LT(r.approach.risk_value, r.approach.mean);
+  }
+  EXPECT_EQ(tally(records).approach.trials, 3);
+  setup.approach_x = 5.0;  // beyond the step: never reached in 0.1 s
+  EXPECT_EQ(tally(run_trials(setup, [](const RobotView&, TrialRecord&) {})).approach.trials, 0);
 }
 
 // Poses written into a robot's MuJoCo state on the course scene, judged as after a policy step.

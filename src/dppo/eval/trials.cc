@@ -8,6 +8,34 @@
 
 namespace dppo {
 
+namespace {
+
+ApproachValues approach_values(const std::vector<TrialRecord>& records) {
+  ApproachValues a;
+  double fell_sum = 0, kept_sum = 0;
+  int fell = 0;
+  for (const auto& r : records) {
+    const auto& q = r.approach.quantiles;
+    if (q.empty()) continue;
+    if (a.quantiles.empty()) a.quantiles.assign(q.size(), 0.0);
+    for (size_t i = 0; i < q.size(); ++i) a.quantiles[i] += q[i];
+    a.mean += r.approach.mean;
+    a.risk_value += r.approach.risk_value;
+    (r.fell ? fell_sum : kept_sum) += r.approach.mean;
+    fell += r.fell;
+    ++a.trials;
+  }
+  if (a.trials == 0) return a;
+  for (double& q : a.quantiles) q /= a.trials;
+  a.mean /= a.trials;
+  a.risk_value /= a.trials;
+  if (fell > 0) a.mean_fell = fell_sum / fell;
+  if (fell < a.trials) a.mean_kept = kept_sum / (a.trials - fell);
+  return a;
+}
+
+}  // namespace
+
 TrialOutcomes tally(const std::vector<TrialRecord>& records) {
   TrialOutcomes o;
   o.trials = static_cast<int>(records.size());
@@ -27,6 +55,7 @@ TrialOutcomes tally(const std::vector<TrialRecord>& records) {
     }
   }
   if (successes > 0) o.mean_success_time /= successes;
+  o.approach = approach_values(records);
   return o;
 }
 
@@ -54,6 +83,10 @@ std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher&
       if (record.succeeded) continue;  // judged
       record.fell |= session.fallen(r);
       if (record.fell) continue;
+      const bool approaching = setup.approach_x && record.approach.quantiles.empty();
+      if (approaching && session.data(r)->qpos[0] > session.scene().start.x + *setup.approach_x) {
+        record.approach = session.value_distribution(r, setup.beta);
+      }
       watch({session.model(), session.data(r), feet, session.scene().start}, record);
       if (record.succeeded) record.success_time = session.time();
     }
@@ -89,6 +122,15 @@ void add_outcome_json(const TrialOutcomes& o, Json& row) {
   row["success"] = o.success;
   row["fell"] = o.fell;
   row["mean_success_time_s"] = o.mean_success_time;
+  const ApproachValues& a = o.approach;
+  if (a.trials == 0) return;
+  Json approach = {{"trials", a.trials},
+                   {"quantiles", a.quantiles},
+                   {"mean", a.mean},
+                   {"risk_value", a.risk_value}};
+  if (a.mean_fell) approach["mean_fell"] = *a.mean_fell;
+  if (a.mean_kept) approach["mean_kept"] = *a.mean_kept;
+  row["approach"] = approach;
 }
 
 }  // namespace dppo

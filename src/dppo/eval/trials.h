@@ -7,9 +7,11 @@
 #include <mujoco/mujoco.h>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "dppo/eval/play_session.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
 #include "dppo/util/json.h"
 
@@ -20,6 +22,19 @@ struct TrialRecord {
   bool succeeded = false;   // got across
   bool fell = false;        // fell before succeeding: a fall after getting across does not count
   double success_time = 0;  // s from the start to the first step that counted as across
+  // the critic's distribution when the base first passed TrialSetup::approach_x (empty quantiles:
+  // it never did): what the policy expected of the obstacle before engaging it
+  ValueDistribution approach;
+};
+
+// The critic's view of the obstacle over the trials that passed the approach line: the quantiles
+// averaged level by level (the mean distribution's quantile function), the mean and risk value,
+// and the neutral value apart for the trials that went on to fall and the others.
+struct ApproachValues {
+  int trials = 0;
+  std::vector<double> quantiles;
+  double mean = 0, risk_value = 0;
+  std::optional<double> mean_fell, mean_kept;
 };
 
 struct TrialOutcomes {
@@ -27,6 +42,7 @@ struct TrialOutcomes {
   double refusal = 0, failure = 0, success = 0;  // shares of the trials, summing to 1
   double fell = 0;                               // share that fell (part of the failures)
   double mean_success_time = 0;                  // s, over the successes (0 if none)
+  ApproachValues approach;
 };
 
 TrialOutcomes tally(const std::vector<TrialRecord>& records);
@@ -39,6 +55,7 @@ struct TrialSetup {
   double beta = 0;
   double duration = 6.0;  // s
   uint64_t seed = 1;
+  std::optional<double> approach_x;  // m past the scene's start: where to read the critic
 };
 
 // The state of one robot after a policy step, for a watcher to judge.
@@ -50,7 +67,8 @@ struct RobotView {
 };
 
 // Runs the trials of `setup`; after every policy step, watch(view, record) updates each robot's
-// record (tried / succeeded) until it succeeds or falls; falls and success times are kept here.
+// record (tried / succeeded) until it succeeds or falls; falls, success times and the approach
+// values are kept here.
 using TrialWatcher = std::function<void(const RobotView&, TrialRecord&)>;
 std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher& watch);
 
