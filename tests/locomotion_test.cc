@@ -8,6 +8,7 @@
 #include <set>
 
 #include "dppo/config/config_file.h"
+#include "dppo/tasks/locomotion/contacts.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
 #include "dppo/tasks/registry.h"
 
@@ -365,6 +366,42 @@ TEST(LocomotionEnv, ContactOverflowIsCountedPerStep) {
   };
   EXPECT_EQ(overflow(40), 0.0);  // anymal_c.xml's
   EXPECT_GT(overflow(2), 0.8);   // every step but the first, when it touches down (8 of 9 here)
+}
+
+// Collisions cost per contact point; legged_gym counts bodies. With the robot pushed into the
+// terrain, the tracker's counts match a recount from MuJoCo's contact list, and a capsule lying
+// across the height field's triangles touches it at several points.
+TEST(LocomotionEnv, CollisionsAreCountedPerPointAndPerBody) {
+  TrainConfig config;
+  config.task = "locomotion_rough";
+  config.locomotion.terrain = small_terrain();
+  auto world = make_locomotion_world(config, {true, 0.0}, true);
+  LocomotionEnv env(world, 0);
+  Rng rng(1);
+  env.reset(rng);
+  const mjModel* m = env.model();
+  mjData* d = env.data();
+  d->qpos[2] -= 0.4;  // the base 0.2 m above the ground: legs into it
+  mj_forward(m, d);
+  RewardState state;
+  ContactTracker().read(m, d, world->index, config.locomotion.rewards, world->policy_dt, state);
+  int points = 0;
+  std::set<int> bodies;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    const int geom = world->index.kind[c.geom1] == GeomKind::kTerrain ? c.geom2 : c.geom1;
+    mjtNum force[6];
+    mj_contactForce(m, d, i, force);
+    if (world->index.kind[geom] == GeomKind::kPenalized &&
+        std::hypot(force[0], force[1], force[2]) > 0.1) {
+      ++points;
+      bodies.insert(m->geom_bodyid[geom]);
+    }
+  }
+  EXPECT_EQ(state.collision_points, points);
+  EXPECT_EQ(state.collision_bodies, static_cast<int>(bodies.size()));
+  EXPECT_GT(points, static_cast<int>(bodies.size()));
+  EXPECT_GE(state.collision_cost, points);  // each point costs at least 1
 }
 
 TEST(LocomotionConfig, BadValuesNameTheKey) {

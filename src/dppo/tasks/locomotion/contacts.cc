@@ -15,6 +15,8 @@ bool ContactTracker::read(const mjModel* model, mjData* data, const RobotIndex& 
   std::array<bool, kNumFeet> contact{};
   bool base_contact = false;
   state.collision_cost = 0;
+  state.collision_points = state.collision_bodies = 0;
+  std::array<int, 2 * kNumFeet> touched{};  // the penalised geoms (a thigh and a shank per leg)
   for (int i = 0; i < data->ncon; ++i) {
     const mjContact& c = data->contact[i];
     const int robot_geom = index.kind[c.geom1] == GeomKind::kTerrain ? c.geom2 : c.geom1;
@@ -29,6 +31,12 @@ bool ContactTracker::read(const mjModel* model, mjData* data, const RobotIndex& 
         if (f > 0.1) {
           state.collision_cost +=
               std::min(1.0 + f / rewards.collision_force, rewards.collision_max);
+          ++state.collision_points;
+          const auto end = touched.begin() + state.collision_bodies;
+          if (std::find(touched.begin(), end, robot_geom) == end &&
+              state.collision_bodies < static_cast<int>(touched.size())) {
+            touched[state.collision_bodies++] = robot_geom;
+          }
         }
         break;
       }

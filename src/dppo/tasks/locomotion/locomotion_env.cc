@@ -66,6 +66,7 @@ void LocomotionEnv::reset(Rng& rng) {
   contacts_.reset();
   base_contact_ = unstable_ = false;
   overflow_steps_ = 0;
+  collision_points_ = collision_bodies_ = 0;
   lin_vel_error_sum_ = ang_vel_error_sum_ = original_return_ = 0;
   std::fill(term_sums_.begin(), term_sums_.end(), 0.0);
   for (int j = 0; j < kNumJoints; ++j) last_dof_vel_[j] = data_->qvel[6 + j];
@@ -261,6 +262,8 @@ Env::StepResult LocomotionEnv::step(const float* action, Rng& rng) {
   const auto& command = command_.velocity;
   lin_vel_error_sum_ += std::hypot(command[0] - state.lin_vel[0], command[1] - state.lin_vel[1]);
   ang_vel_error_sum_ += std::abs(command[2] - state.ang_vel[2]);
+  collision_points_ += state.collision_points;
+  collision_bodies_ += state.collision_bodies;
   run_schedules(rng);
 
   // leaving the terrain is a timeout: nothing the robot did wrong
@@ -285,10 +288,12 @@ void LocomotionEnv::episode_metrics(double* out) const {
   out[3] = base_contact_;
   out[4] = unstable_;
   out[5] = overflow_steps_ / steps;
+  out[6] = collision_points_ / steps;
+  out[7] = collision_bodies_ / steps;
   // per-term sums per second of the full episode length (legged_gym's episode/rew_ logs)
-  out[6] = original_return_;
+  out[8] = original_return_;
   for (size_t k = 0; k < term_sums_.size(); ++k)
-    out[7 + k] = term_sums_[k] / config_.episode_length;
+    out[9 + k] = term_sums_[k] / config_.episode_length;
 }
 
 }  // namespace dppo

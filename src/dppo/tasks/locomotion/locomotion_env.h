@@ -120,6 +120,7 @@ class LocomotionEnv final : public Env {
   bool base_contact_ = false, unstable_ = false;
   int overflow_steps_ = 0;  // policy steps whose physics dropped contacts or constraints
   double lin_vel_error_sum_ = 0, ang_vel_error_sum_ = 0;
+  int64_t collision_points_ = 0, collision_bodies_ = 0;  // summed over the episode's steps
   double original_return_ = 0;  // the episode's return under the unshaped reward
   std::vector<double> term_sums_, term_values_;
   StepProfile profile_;

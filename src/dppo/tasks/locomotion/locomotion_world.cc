@@ -48,8 +48,9 @@ EnvSpec locomotion_spec(const LocomotionWorld& world) {
   spec.num_obs = locomotion_num_obs(world.scanned_field() != nullptr);
   spec.num_actions = kNumJoints;
   spec.beta_column = spec.num_obs - 1;
-  spec.episode_metrics = {"terrain_level", "lin_vel_error",    "ang_vel_error",  "base_contact",
-                          "unstable",      "contact_overflow", "original_return"};
+  spec.episode_metrics = {"terrain_level",    "lin_vel_error",    "ang_vel_error",
+                          "base_contact",     "unstable",         "contact_overflow",
+                          "collision_points", "collision_bodies", "original_return"};
   spec.return_metric = "original_return";  // PPO1 / PPO2 are scored on the original reward
   for (const auto& term : world.terms) spec.episode_metrics.push_back("reward/" + term.name);
   spec.report_columns = {{"lin_vel_error", "lin_vel_error"}};  // falls: early terminations

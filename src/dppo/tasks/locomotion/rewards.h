@@ -20,7 +20,9 @@ struct RewardState {
   std::array<double, kNumJoints> torques{}, dof_vel{}, last_dof_vel{}, actions{}, last_actions{};
   std::array<double, kNumFeet> touchdown_air_time{};  // air time of feet that touched down now
   double collision_cost = 0;  // sum over thigh / shank contacts of min(1 + |F| / F0, max)
-  double dt = 0.02;           // policy step, s
+  // those contacts (above 0.1 N) and the bodies they touch: legged_gym pays once per body
+  int collision_points = 0, collision_bodies = 0;
+  double dt = 0.02;  // policy step, s
 };
 
 using RewardFunction = double (*)(const RewardState&, const RewardsConfig&);
