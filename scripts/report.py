@@ -53,21 +53,23 @@ def risk_summary(tables):
 
 
 def step_up_table(tables):
-    """The paper's Table IV layout: per beta, refusal / failure / success at each height."""
-    rows = [r for t in tables if t.kind == "stepup" for r in t.rows]
-    if not rows:
+    """The paper's Table IV layout: per run and beta, refusal / failure / success at each height."""
+    tables = [t for t in tables if t.kind == "stepup"]
+    if not tables:
         return ""
-    heights = sorted({r["step_height"] for r in rows})
-    header = ["beta"] + ["%d cm %s" % (round(100 * h), o) for h in heights
-                         for o in ("refusal", "failure", "success", "fell")]
+    heights = sorted({r["step_height"] for t in tables for r in t.rows})
+    header = ["run", "beta"] + ["%d cm %s" % (round(100 * h), o) for h in heights
+                                for o in ("refusal", "failure", "success", "fell")]
     lines = []
-    for beta in sorted({r["beta"] for r in rows}):
-        line = [beta]
-        for h in heights:
-            match = [r for r in rows if r["beta"] == beta and r["step_height"] == h]
-            line += [match[0][o] if match else "" for o in ("refusal", "failure", "success", "fell")]
-        lines.append(line)
-    trials = sorted({r["trials"] for r in rows})
+    for t in tables:
+        for beta in sorted({r["beta"] for r in t.rows}):
+            line = [t.name, beta]
+            for h in heights:
+                match = [r for r in t.rows if r["beta"] == beta and r["step_height"] == h]
+                line += [match[0][o] if match else "" for o in ("refusal", "failure", "success",
+                                                                "fell")]
+            lines.append(line)
+    trials = sorted({r["trials"] for t in tables for r in t.rows})
     return "<h2>Step-up (trials per cell: %s)</h2>%s" % (
         ", ".join(map(str, trials)), html_table(header, lines))
 

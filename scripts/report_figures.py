@@ -47,8 +47,8 @@ def save(fig, axes, path, legend_size, dpi):
     plt.close(fig)
 
 
-def band_plot(ax, xs, means, bands, label):
-    line, = ax.plot(xs, means, label=label)
+def band_plot(ax, xs, means, bands, label, linestyle="-"):
+    line, = ax.plot(xs, means, label=label, linestyle=linestyle)
     if any(b for b in bands):
         ax.fill_between(xs, [m - b for m, b in zip(means, bands)],
                         [m + b for m, b in zip(means, bands)], color=line.get_color(), alpha=0.2)
@@ -162,20 +162,24 @@ def risk_sweep(tables, path):
             "evaluation episodes (one table).")
 
 
+LINE_STYLES = ["-", "--", ":", "-."]  # one per table where several share a figure
+
+
 def step_up(tables, path):
-    rows = [(t.group, r) for t in tables if t.kind == "stepup" for r in t.rows]
-    heights = sorted({r["step_height"] for _, r in rows})
-    if len(heights) < 2:
+    tables = [t for t in tables if t.kind == "stepup"]
+    if len({r["step_height"] for t in tables for r in t.rows}) < 2:
         return None
     fig, axes = grid(3)
     for ax, outcome in zip(axes, ("refusal", "failure", "success")):
-        for beta in sorted({r["beta"] for _, r in rows}):
-            pts = sorted((r["step_height"], r[outcome], r["trials"]) for _, r in rows
-                         if r["beta"] == beta)
-            xs = [100 * h for h, _, _ in pts]
-            ps = [p for _, p, _ in pts]
-            bands = [1.96 * math.sqrt(max(p * (1 - p), 0) / n) for _, p, n in pts]
-            band_plot(ax, xs, ps, bands, "beta %+g" % beta)
+        for t, style in zip(tables, LINE_STYLES):
+            for beta in sorted({r["beta"] for r in t.rows}):
+                pts = sorted((r["step_height"], r[outcome], r["trials"]) for r in t.rows
+                             if r["beta"] == beta)
+                xs = [100 * h for h, _, _ in pts]
+                ps = [p for _, p, _ in pts]
+                bands = [1.96 * math.sqrt(max(p * (1 - p), 0) / n) for _, p, n in pts]
+                label = "beta %+g" % beta if len(tables) == 1 else "%s, beta %+g" % (t.name, beta)
+                band_plot(ax, xs, ps, bands, label, style)
         ax.set_title(outcome)
         ax.set_xlabel("step height (cm)")
         ax.set_ylim(-0.05, 1.05)
@@ -191,40 +195,53 @@ def beta_colour(beta):
 
 
 def step_approach(tables, path):
-    """The critic 0.6 m before the step: its values against height, and its CDF at 27 / 41 cm."""
-    rows = [r for t in tables if t.kind == "stepup" for r in t.rows if "approach" in r]
-    if not rows:
+    """The critic 0.6 m before the step, per run: its values against height, and its CDF at the
+    paper's 27 / 41 cm."""
+    tables = [t for t in tables if t.kind == "stepup" and any("approach" in r for r in t.rows)]
+    if not tables:
         return None
-    heights = sorted({r["step_height"] for r in rows})
-    shown = sorted({min(heights, key=lambda h: abs(h - target)) for target in (0.27, 0.41)})
-    fig, axes = grid(1 + len(shown))
+    panels = []
+    for t in tables:
+        heights = sorted({r["step_height"] for r in t.rows if "approach" in r})
+        shown = sorted({min(heights, key=lambda h: abs(h - target)) for target in (0.27, 0.41)})
+        panels.append((t, shown))
+    fig, axes = grid(sum(1 + len(shown) for _, shown in panels))
+    at = 0
+    for t, shown in panels:
+        values, cdfs = axes[at], axes[at + 1:at + 1 + len(shown)]
+        at += 1 + len(shown)
+        approach_panels(t, shown, values, cdfs)
+    save(fig, axes, path, 6, 90)
+    return ("The critic's value distribution with the base 0.6 m before the step, averaged over "
+            "the trials level by level, per run: first, the risk value the policy optimises "
+            "(solid) and the neutral mean (dotted) against step height; then the distribution as "
+            "a CDF at the paper's heights with each beta's risk value (the paper's Figure 1, "
+            "bottom). Red: risk-averse, blue: risk-seeking.")
+
+
+def approach_panels(table, shown, values, cdfs):
+    rows = [r for r in table.rows if "approach" in r]
     for beta in sorted({r["beta"] for r in rows}):
         cells = sorted((r for r in rows if r["beta"] == beta), key=lambda r: r["step_height"])
         xs = [100 * r["step_height"] for r in cells]
         colour = beta_colour(beta)
-        axes[0].plot(xs, [r["approach"]["risk_value"] for r in cells], color=colour, marker=".",
-                     label="beta %+g: risk value" % beta)
-        axes[0].plot(xs, [r["approach"]["mean"] for r in cells], color=colour, linestyle=":")
-        for ax, height in zip(axes[1:], shown):
+        values.plot(xs, [r["approach"]["risk_value"] for r in cells], color=colour, marker=".",
+                    label="beta %+g: risk value" % beta)
+        values.plot(xs, [r["approach"]["mean"] for r in cells], color=colour, linestyle=":")
+        for ax, height in zip(cdfs, shown):
             a = next(r["approach"] for r in cells if r["step_height"] == height)
             q = a["quantiles"]
             ax.step(q, [(i + 0.5) / len(q) for i in range(len(q))], where="post", color=colour,
                     linewidth=1.0, label="beta %+g" % beta)
             ax.axvline(a["risk_value"], color=colour, linewidth=1.5)
-            ax.set_title("%g cm step" % (100 * height))
+            ax.set_title("%s: %g cm step" % (table.name, 100 * height), fontsize=9)
             ax.set_xlabel("return")
             ax.set_ylabel("tau")
-    axes[0].set_title("critic 0.6 m before the step")
-    axes[0].set_xlabel("step height (cm)")
-    axes[0].set_ylabel("value")
-    for ax in axes:
+    values.set_title("%s: critic 0.6 m before the step" % table.name, fontsize=9)
+    values.set_xlabel("step height (cm)")
+    values.set_ylabel("value")
+    for ax in [values, *cdfs]:
         ax.grid(alpha=0.3)
-    save(fig, axes, path, 6, 90)
-    return ("The critic's value distribution with the base 0.6 m before the step, averaged over "
-            "the trials level by level: left, the risk value the policy optimises (solid) and the "
-            "neutral mean (dotted) against step height; right, the distribution as a CDF at the "
-            "paper's heights with each beta's risk value (the paper's Figure 1, bottom). Red: "
-            "risk-averse, blue: risk-seeking.")
 
 
 COURSE_OUTCOMES = [  # stacked from the bottom: what the trial ended as
@@ -235,14 +252,17 @@ COURSE_OUTCOMES = [  # stacked from the bottom: what the trial ended as
 
 def course(tables, path):
     """Per route, one stacked bar per beta: the shares of success, refusal, failure and fall."""
-    rows = [r for t in tables if t.kind == "course" for r in t.rows]
-    routes = list(dict.fromkeys(r["route"] for r in rows))
+    tables = [t for t in tables if t.kind == "course"]
+    rows = [(t.name, r) for t in tables for r in t.rows]  # bars grouped by table, then beta
+    routes = list(dict.fromkeys(r["route"] for _, r in rows))
     if not routes:
         return None
-    fig, axes = grid(len(routes), 3.6, 3.0)
+    fig, axes = grid(len(routes), 3.6 if len(tables) == 1 else 5.0, 3.0)
     for ax, route in zip(axes, routes):
-        cells = sorted((r for r in rows if r["route"] == route), key=lambda r: r["beta"])
-        labels = ["%+g" % r["beta"] for r in cells]
+        named = [(n, r) for n, r in rows if r["route"] == route]
+        cells = [r for _, r in named]
+        labels = ["%+g" % r["beta"] if len(tables) == 1 else "%s\n%+g" % (n, r["beta"])
+                  for n, r in named]
         shares = {"success": [r["success"] for r in cells], "refusal": [r["refusal"] for r in cells],
                   "fell": [r["fell"] for r in cells],
                   "tried": [r["failure"] - r["fell"] for r in cells]}
@@ -250,6 +270,8 @@ def course(tables, path):
         for key, label, colour in COURSE_OUTCOMES:
             ax.bar(labels, shares[key], bottom=bottom, color=colour, label=label)
             bottom = [b + v for b, v in zip(bottom, shares[key])]
+        if len(tables) > 1:
+            ax.tick_params(axis="x", labelsize=6)
         ax.set_title("%s (%d trials)" % (route, cells[0]["trials"]))
         ax.set_xlabel("beta (Wang: > 0 risk-averse)")
         ax.set_ylim(0, 1)
