@@ -10,8 +10,8 @@
 #                                                             step-up height sweep (10-50 cm, 40
 #                                                             trials, 1.2 m/s), obstacle course
 #                                                             (40 trials) and calibration
-# METHOD: wang (default) | wang_qh | wang_srl | wang_1step | cvar | dppo | ppo | ppo1 | ppo2 | sac
-# | dsac (configs/rough/, the table "The variants of the paper" in README). Results go to results/locomotion_rough/METHOD/; a run
+# METHOD: wang (default) | wang_alive2 | wang_qh | wang_srl | wang_1step | cvar | dppo | ppo | ppo1
+# | ppo2 | sac | dsac (configs/rough/, the table "The variants of the paper" in README). Results go to results/locomotion_rough/METHOD/; a run
 # directory that is gone (a new machine) is restored from there first, so `train` always
 # continues the latest saved state. RUN_DIR defaults to runs/experiments/rough_METHOD.
 set -euo pipefail
@@ -24,9 +24,10 @@ dppo="${DPPO:-build/dppo}"
 
 # the method's config: configs/rough/dppo_METHOD.toml for the DPPO variants, else METHOD.toml
 case "$method" in
-  wang | wang_qh | wang_srl | wang_1step | cvar) config="configs/rough/dppo_$method.toml" ;;
+  wang | wang_alive2 | wang_qh | wang_srl | wang_1step | cvar)
+    config="configs/rough/dppo_$method.toml" ;;
   dppo | ppo | ppo1 | ppo2 | sac | dsac) config="configs/rough/$method.toml" ;;
-  *) echo "unknown method '$method' (wang wang_qh wang_srl wang_1step cvar dppo ppo ppo1 ppo2" \
+  *) echo "unknown method '$method' (wang wang_alive2 wang_qh wang_srl wang_1step cvar dppo ppo ppo1 ppo2" \
           "sac dsac)" >&2
      exit 2 ;;
 esac
