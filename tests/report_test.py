@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """The report in a real browser: scripts/report.py draws the committed risky_bridge results (ten
-seeds: training curves and risk tables), a step-up and an obstacle-course table; headless Chromium opens the page,
+seeds: training curves and risk tables), two runs' step-up tables (kept apart) and an
+obstacle-course table; headless Chromium opens the page,
 every figure must load (the page counts images whose naturalWidth > 0 after the load event) and a
 screenshot must not be blank. Exits non-zero with the reason on failure.
     report_test.py SOURCE_DIR WORK_DIR"""
@@ -29,10 +30,17 @@ def chromium(*args):
 def main(source, work):
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
-    step_up = os.path.join(work, "step_up.json")
-    json.dump([{"step_height": h, "beta": b, "trials": 40, "refusal": r, "failure": 0.5 - r / 2,
-                "success": 0.5 - r / 2, "fell": 0.1}
-               for h in (0.27, 0.41) for b, r in ((-1.5, 0.0), (1.5, 0.6))], open(step_up, "w"))
+    # two runs' step-up tables (each named by its directory), with the critic's approach values
+    step_ups = []
+    for run in ("first_run", "second_run"):
+        os.makedirs(os.path.join(work, run))
+        step_ups.append(os.path.join(work, run, "step_up.json"))
+        json.dump([{"step_height": h, "beta": b, "trials": 40, "refusal": r,
+                    "failure": 0.5 - r / 2, "success": 0.5 - r / 2, "fell": 0.1,
+                    "approach": {"trials": 40, "quantiles": [1.0 - h, 2.0 - h, 3.0 - h],
+                                 "mean": 2.0 - h, "risk_value": 2.0 - h - b / 3}}
+                   for h in (0.27, 0.41) for b, r in ((-1.5, 0.0), (1.5, 0.6))],
+                  open(step_ups[-1], "w"))
     course = os.path.join(work, "course.json")
     json.dump([{"route": route, "beta": b, "trials": 40, "refusal": r, "failure": 0.6 - r,
                 "success": 0.4, "fell": 0.2 if r < 0.6 else 0.0, "mean_success_time_s": 5.0}
@@ -40,11 +48,11 @@ def main(source, work):
               open(course, "w"))
     out = os.path.join(work, "report")
     subprocess.run(["/usr/bin/python3", os.path.join(source, "scripts", "report.py"),
-                    os.path.join(source, "results", "risky_bridge_seeds"), step_up, course,
+                    os.path.join(source, "results", "risky_bridge_seeds"), *step_ups, course,
                     "--out", out], check=True)
     page = "file://" + os.path.join(out, "index.html")
     for figure in ("training.png", "training_time.png", "risk_sweep.png", "step_up.png",
-                   "course.png"):
+                   "step_approach.png", "course.png"):
         if not os.path.exists(os.path.join(out, figure)):
             fail("the report did not draw " + figure)
 
@@ -59,6 +67,9 @@ def main(source, work):
         fail("%s of %s images loaded" % (loaded.group(1), total.group(1)))
     if any(t not in dom.stdout for t in ("Step-up", "Risk sweep table", "Obstacle course")):
         fail("the page lacks its tables")
+    step_up_rows = re.findall(r"<tr><td>(first_run|second_run)</td>", dom.stdout)
+    if sorted(step_up_rows) != ["first_run"] * 2 + ["second_run"] * 2:
+        fail("the step-up table does not keep the runs apart: %s" % step_up_rows)
 
     shot = os.path.join(work, "screenshot.png")
     result = chromium("--screenshot=" + shot, "--window-size=1300,1800", page)
