@@ -48,7 +48,8 @@ def save(fig, axes, path, legend_size, dpi):
 
 
 def band_plot(ax, xs, means, bands, label, linestyle="-"):
-    line, = ax.plot(xs, means, label=label, linestyle=linestyle)
+    marker = "o" if len(xs) == 1 else None  # a single point (PPO's one beta) stays visible
+    line, = ax.plot(xs, means, label=label, linestyle=linestyle, marker=marker)
     if any(b for b in bands):
         ax.fill_between(xs, [m - b for m, b in zip(means, bands)],
                         [m + b for m, b in zip(means, bands)], color=line.get_color(), alpha=0.2)
