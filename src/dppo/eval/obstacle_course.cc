@@ -14,7 +14,6 @@ namespace dppo {
 namespace {
 
 constexpr double kAnywhere = 5.0;  // half the course's width: no way around
-constexpr double kApproach = 0.6;  // m before the edge: where the critic is read (as in step_up)
 
 }  // namespace
 
@@ -68,7 +67,7 @@ CourseRow run_route(const CourseOptions& options, const CourseRoute& route, doub
                          .beta = beta,
                          .duration = 2 * length / std::abs(options.speed) + 3.0,
                          .seed = options.seed,
-                         .approach_x = route.edge_x - kApproach - CourseLayout::kStartX};
+                         .approach_x = route.edge_x - kApproachDistance - CourseLayout::kStartX};
   const auto records = run_trials(setup, [&](const RobotView& robot, TrialRecord& record) {
     judge_course_trial(route, robot, record);
   });

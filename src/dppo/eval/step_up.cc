@@ -9,10 +9,6 @@ namespace dppo {
 
 namespace {
 
-// the critic is read with the base this far before the edge: the front feet about 0.3 m before
-// it, the step well inside the height scan (0.8 m ahead)
-constexpr double kApproach = 0.6;
-
 StepUpRow run_height(const StepUpOptions& options, double height, double beta) {
   char scene[64];
   std::snprintf(scene, sizeof scene, "step:%.4f", height);
@@ -25,7 +21,7 @@ StepUpRow run_height(const StepUpOptions& options, double height, double beta) {
                    .beta = beta,
                    .duration = options.duration,
                    .seed = options.seed,
-                   .approach_x = 1.0 - kApproach};
+                   .approach_x = 1.0 - kApproachDistance};
   const auto records = run_trials(setup, [&](const RobotView& robot, TrialRecord& record) {
     const mjModel* m = robot.model;
     const double edge_x = robot.scene_start.x + 1.0;

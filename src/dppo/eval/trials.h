@@ -58,6 +58,10 @@ struct TrialSetup {
   std::optional<double> approach_x;  // m past the scene's start: where to read the critic
 };
 
+// How far before an obstacle's edge trials read the critic (TrialSetup::approach_x): the front
+// feet about 0.3 m before it, the obstacle well inside the height scan (0.8 m ahead).
+constexpr double kApproachDistance = 0.6;  // m
+
 // The state of one robot after a policy step, for a watcher to judge.
 struct RobotView {
   const mjModel* model;
