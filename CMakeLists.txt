@@ -23,6 +23,8 @@ find_package(mujoco REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# LibTorch's parallel loops in our kernels (src/dppo/util/parallel.h): its OpenMP runtime
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(ONNX REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Protobuf REQUIRED)
@@ -63,6 +65,11 @@ target_include_directories(dppo PRIVATE ${GLOO_INCLUDE_DIR})
 target_compile_options(dppo PUBLIC -Wall -Wextra -Wno-unused-parameter)
 # LibTorch headers cost ~15 s per file; one precompiled header serves the library, app and tests.
 target_precompile_headers(dppo PRIVATE <torch/torch.h>)
+# the one file that runs at::parallel_for: compiled with OpenMP (the team is made by the header
+# template's pragma), without the header above (which was compiled without OpenMP)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/dppo/util/parallel.cc PROPERTIES
+                            COMPILE_OPTIONS "${OpenMP_CXX_FLAGS}" SKIP_PRECOMPILE_HEADERS ON)
+target_link_libraries(dppo PUBLIC ${OpenMP_CXX_LIBRARIES})
 
 file(GLOB DPPO_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cc)
 if(DPPO_WITH_VIZ)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dppo/algo/value_losses.h"
+#include "dppo/util/parallel.h"
 #include "dppo/util/radix_sort.h"
 
 namespace dppo {
@@ -26,19 +27,31 @@ struct RowBuffers {
   std::vector<int32_t> position;  // of each sorted x in its row
 };
 
+// `row` ascending: itself when it already is (PPO sorts its targets once per update, and a trained
+// critic's quantiles mostly come out in order), else sorted into `sorted` with each value's
+// position in `position` when given.
+template <typename T>
+const T* ascending(const T* row, int64_t size, std::vector<T>& sorted, RowSorter& sorter,
+                   std::vector<int32_t>* position) {
+  if (std::is_sorted(row, row + size)) {
+    if (position) position->clear();
+    return row;
+  }
+  sorted.resize(size);
+  if (position) position->resize(size);
+  sorter.sort(row, static_cast<int>(size), sorted.data(), position ? position->data() : nullptr);
+  return sorted.data();
+}
+
 template <typename T>
 double energy_row(const T* x, const T* y, int64_t n, int64_t m, T* grad, double grad_scale,
                   RowBuffers<T>& buffers) {
-  auto& [sorter, xs, ys, position] = buffers;
-  xs.resize(n), ys.resize(m), position.resize(n);
-  // PPO sorts its targets once per update (they are the same in every epoch)
-  if (std::is_sorted(y, y + m)) {
-    ys.assign(y, y + m);
-  } else {
-    sorter.sort(y, static_cast<int>(m), ys.data(), nullptr);
-  }
-  sorter.sort(x, static_cast<int>(n), xs.data(), position.data());
-  const double total_y = std::accumulate(ys.begin(), ys.end(), 0.0);
+  auto& [sorter, x_buffer, y_buffer, position] = buffers;
+  const T* ys = ascending(y, m, y_buffer, sorter, nullptr);
+  const T* xs = ascending(x, n, x_buffer, sorter, &position);
+  const int32_t* where = position.empty() ? nullptr : position.data();
+  const double total_y = std::accumulate(ys, ys + m, 0.0);
+  const double cross_grad = 2.0 * grad_scale / (n * m), self_grad = 2.0 * grad_scale / (n * n);
   double cross = 0, self_x = 0, self_y = 0, below = 0;
   int64_t k = 0;
   for (int64_t r = 0; r < n; ++r) {
@@ -46,8 +59,8 @@ double energy_row(const T* x, const T* y, int64_t n, int64_t m, T* grad, double 
     while (k < m && ys[k] < xi) below += ys[k++];
     cross += xi * (2.0 * k - m) - 2.0 * below + total_y;
     self_x += (2.0 * r - n + 1) * xi;
-    const double g = 2.0 * (2.0 * k - m) / (n * m) - 2.0 * (2.0 * r - n + 1) / (n * n);
-    grad[position[r]] = static_cast<T>(g * grad_scale);
+    const double g = cross_grad * (2.0 * k - m) - self_grad * (2.0 * r - n + 1);
+    grad[where ? where[r] : r] = static_cast<T>(g);
   }
   for (int64_t j = 0; j < m; ++j) self_y += (2.0 * j - m + 1) * ys[j];
   return 2.0 * cross / (n * m) - 2.0 * self_x / (n * n) - 2.0 * self_y / (m * m);
@@ -66,7 +79,7 @@ class EnergyDistance : public torch::autograd::Function<EnergyDistance> {
       const scalar_t* xp = x.data_ptr<scalar_t>();
       const scalar_t* yp = y.data_ptr<scalar_t>();
       scalar_t* gp = grad.data_ptr<scalar_t>();
-      at::parallel_for(0, rows, 64, [&](int64_t begin, int64_t end) {
+      parallel_for(0, rows, 64, [&](int64_t begin, int64_t end) {
         RowBuffers<scalar_t> buffers;
         for (int64_t b = begin; b < end; ++b) {
           per_row[b] = energy_row(xp + b * n, yp + b * m, n, m, gp + b * n, 1.0 / rows, buffers);

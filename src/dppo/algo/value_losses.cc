@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "dppo/util/parallel.h"
 #include "dppo/util/radix_sort.h"
 
 namespace dppo {
@@ -101,7 +102,7 @@ torch::Tensor sorted_rows(const torch::Tensor& x) {
   AT_DISPATCH_FLOATING_TYPES(in.scalar_type(), "sorted_rows", [&] {
     const scalar_t* ip = in.data_ptr<scalar_t>();
     scalar_t* op = out.data_ptr<scalar_t>();
-    at::parallel_for(0, rows, 256, [&](int64_t begin, int64_t end) {
+    parallel_for(0, rows, 256, [&](int64_t begin, int64_t end) {
       RowSorter sorter;
       for (int64_t b = begin; b < end; ++b) {
         const scalar_t* row = ip + b * n;

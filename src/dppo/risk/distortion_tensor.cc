@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "dppo/util/parallel.h"
 #include "dppo/util/radix_sort.h"
 
 namespace dppo {
@@ -56,7 +57,7 @@ torch::Tensor sorted_weighted_sum(const torch::Tensor& quantiles, const torch::T
     const double* wp = w.data_ptr<double>();
     const int64_t* ip = index.data_ptr<int64_t>();
     scalar_t* op = out.data_ptr<scalar_t>();
-    at::parallel_for(0, rows, 256, [&](int64_t begin, int64_t end) {
+    parallel_for(0, rows, 256, [&](int64_t begin, int64_t end) {
       RowSorter sorter;
       std::vector<scalar_t> row(n);
       for (int64_t b = begin; b < end; ++b) {

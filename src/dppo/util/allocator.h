@@ -6,9 +6,9 @@
 
 namespace dppo {
 
-// Serves blocks up to 32 MB (glibc's ceiling for this setting) from the heap and never trims
-// it, so freed memory is reused instead of returned. Leaves the allocator alone when the user
-// set it (GLIBC_TUNABLES, MALLOC_MMAP_THRESHOLD_ or MALLOC_TRIM_THRESHOLD_ in the environment).
+// Serves every block from the heap (none is mmap'd on its own) and never trims it, so freed
+// memory is reused instead of returned. Leaves the allocator alone when the user set it
+// (GLIBC_TUNABLES, MALLOC_MMAP_THRESHOLD_, MALLOC_TRIM_THRESHOLD_ or MALLOC_MMAP_MAX_ set).
 void keep_freed_memory_for_reuse();
 
 }  // namespace dppo
