@@ -1,10 +1,14 @@
 // Latency of one action of the dependency-free runtime for a legged_gym-sized actor
-// (236 inputs incl. beta, [512, 256, 128], 12 actions), one core: median and p99.
-//   build/bench/runtime_bench
+// (236 inputs incl. beta, [512, 256, 128], 12 actions), one core: median and p99, beside two
+// references timed the same way that no kernel can beat: reading the weights' bytes once
+// (the memory floor of the median) and arithmetic on registers alone for about as long as an
+// action (what the machine's interrupts and the hypervisor add to the tail).
+//   taskset -c 1 build/bench/runtime_bench
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <numeric>
 #include <random>
 #include <utility>
 #include <vector>
@@ -40,15 +44,14 @@ std::vector<uint8_t> random_policy_file(const std::vector<uint32_t>& widths) {
   return bytes;
 }
 
-// act() latency with `kernel`: 20,000 calls, the first 1,000 a warm-up.
-void time_kernel(dppo::runtime::Policy& policy, dppo::runtime::Kernel kernel, const char* name) {
-  policy.use_kernel(kernel);
-  std::vector<float> obs(policy.num_inputs(), 0.1f), action(policy.num_actions());
+// Latency of `call` over 20,000 calls, the first 1,000 a warm-up: median, p90, p99, max.
+template <typename Call>
+void time_calls(const char* name, Call call) {
   std::vector<double> micros;
+  float result = 0;
   for (int i = 0; i < 20000; ++i) {
-    obs[i % obs.size()] += 0.001f;
     const auto start = std::chrono::steady_clock::now();
-    policy.act(obs.data(), 0.5f, action.data());
+    result += call(i);
     micros.push_back(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
             .count());
@@ -56,8 +59,40 @@ void time_kernel(dppo::runtime::Policy& policy, dppo::runtime::Kernel kernel, co
   micros.erase(micros.begin(), micros.begin() + 1000);
   std::sort(micros.begin(), micros.end());
   const auto at = [&](double q) { return micros[static_cast<size_t>(q * (micros.size() - 1))]; };
-  std::printf("  %-9s median %6.1f us, p90 %6.1f, p99 %6.1f, max %7.1f (action[0] = %f)\n", name,
-              at(0.5), at(0.9), at(0.99), micros.back(), action[0]);
+  std::printf("  %-13s median %6.1f us, p90 %6.1f, p99 %6.1f, max %7.1f (result %g)\n", name,
+              at(0.5), at(0.9), at(0.99), micros.back(), result);
+}
+
+void time_kernel(dppo::runtime::Policy& policy, dppo::runtime::Kernel kernel, const char* name) {
+  policy.use_kernel(kernel);
+  std::vector<float> obs(policy.num_inputs(), 0.1f), action(policy.num_actions());
+  time_calls(name, [&](int i) {
+    obs[i % obs.size()] += 0.001f;
+    policy.act(obs.data(), 0.5f, action.data());
+    return action[0];
+  });
+}
+
+// The references: the sum of `floats` floats (as many as the weights), and `steps` rounds of
+// eight independent multiply-adds on registers.
+void time_references(size_t floats, int steps) {
+  std::vector<float> weights(floats, 1e-3f);
+  time_calls("read weights", [&](int i) {
+    weights[i % floats] += 1e-9f;
+    float lanes[16] = {};
+    for (size_t k = 0; k + 16 <= floats; k += 16) {
+      for (int l = 0; l < 16; ++l) lanes[l] += weights[k + l];
+    }
+    return std::accumulate(lanes, lanes + 16, 0.f);
+  });
+  time_calls("registers", [&](int i) {
+    float acc[8];
+    for (int l = 0; l < 8; ++l) acc[l] = 1.f + 1e-7f * (i + l);
+    for (int k = 0; k < steps; ++k) {
+      for (int l = 0; l < 8; ++l) acc[l] = acc[l] * 0.9999f + 1e-4f;
+    }
+    return std::accumulate(acc, acc + 8, 0.f);
+  });
 }
 
 }  // namespace
@@ -72,5 +107,10 @@ int main() {
   for (const auto& [kernel, name] : kernels) {
     if (dppo::runtime::cpu_runs(kernel)) time_kernel(policy, kernel, name);
   }
+  size_t weights = 0;
+  const uint32_t widths[] = {236, 512, 256, 128, 12};
+  for (int l = 1; l < 5; ++l) weights += widths[l] * (widths[l - 1] + 1);
+  std::printf("references (%.2f MB of weights):\n", 4e-6 * weights);
+  time_references(weights, 6000);
   return 0;
 }
