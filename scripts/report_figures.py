@@ -131,6 +131,22 @@ def row_band(row, key):
     return 1.96 * se if finite(se) else 0.0
 
 
+def risk_aversion(rows):
+    """A function putting a method's betas on one axis: -1 its most risk-seeking beta, +1 its most
+    averse, 0 neutral, so that methods with different parameters share a panel as in the paper's
+    Figure 5. The conventions are those of src/dppo/risk/distortion.cc and the PPO1 reward: Wang
+    (also PPO2's Wang-distorted reward) is averse above 0; CVaR and VaR are neutral at 1 and more
+    averse below; PPO1 scales the tracking reward, 1 = the original reward, smaller = more averse."""
+    first = rows[0] if rows else {}
+    below_one_is_averse = first.get("algorithm") == "ppo1" or first.get("metric") in ("cvar", "var")
+
+    def deviation(beta):
+        return 1.0 - beta if below_one_is_averse else beta
+
+    scale = max((abs(deviation(r["beta"])) for r in rows), default=0.0) or 1.0
+    return lambda beta: deviation(beta) / scale
+
+
 def risk_sweep(tables, path):
     tables = [t for t in tables if t.kind == "risk"]
     keys = [(k, t) for k, t in RISK_PANELS
@@ -140,7 +156,8 @@ def risk_sweep(tables, path):
     fig, axes = grid(len(keys))
     for ax, (key, title) in zip(axes, keys):
         for name, members in sorted(by_group(tables).items()):
-            betas = sorted({r["beta"] for t in members for r in t.rows})
+            axis = risk_aversion([r for t in members for r in t.rows])
+            betas = sorted({r["beta"] for t in members for r in t.rows}, key=axis)
             means, bands = [], []
             for b in betas:
                 rows = [r for t in members for r in t.rows if r["beta"] == b and finite(r.get(key))]
@@ -152,15 +169,17 @@ def risk_sweep(tables, path):
                 bands.append(h)
             keep = [i for i, m in enumerate(means) if m is not None]
             if keep:
-                band_plot(ax, [betas[i] for i in keep], [means[i] for i in keep],
+                band_plot(ax, [axis(betas[i]) for i in keep], [means[i] for i in keep],
                           [bands[i] for i in keep], "%s (%d)" % (name, len(members)))
         ax.set_title(title)
-        ax.set_xlabel("beta (Wang: > 0 risk-averse)")
+        ax.set_xlabel("risk aversion (each method's betas: -1 most seeking, +1 most averse)")
         ax.grid(alpha=0.3)
     save(fig, axes, path, 7, 90)
-    return ("Risk sweep: the deterministic policy at fixed beta, one line per method; the band is "
-            "the 95% confidence interval across seeds (several tables of a method) or across "
-            "evaluation episodes (one table).")
+    return ("Risk sweep: the deterministic policy at fixed beta, one line per method, each "
+            "method's betas scaled to one axis (-1 its most risk-seeking beta, 0 neutral, +1 its "
+            "most averse; Wang beta / 1.5, CVaR (1 - alpha) / 0.9, PPO1 (1 - beta), PPO2 "
+            "beta / 0.25 with the default betas); the band is the 95% confidence interval across "
+            "seeds (several tables of a method) or across evaluation episodes (one table).")
 
 
 LINE_STYLES = ["-", "--", ":", "-."]  # one per table where several share a figure

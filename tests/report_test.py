@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The report in a real browser: scripts/report.py draws the committed risky_bridge results (ten
 seeds: training curves and risk tables), two runs' step-up tables (kept apart) and an
-obstacle-course table; headless Chromium opens the page,
+obstacle-course table, after checking the risk sweep's common axis of the methods' betas; headless Chromium opens the page,
 every figure must load (the page counts images whose naturalWidth > 0 after the load event) and a
 screenshot must not be blank. Exits non-zero with the reason on failure.
     report_test.py SOURCE_DIR WORK_DIR"""
@@ -27,7 +27,24 @@ def chromium(*args):
     return subprocess.run(command, capture_output=True, text=True, timeout=120)
 
 
+def check_risk_axis(source):
+    """Every method's betas on one axis: -1 most seeking, +1 most averse (hand-computed)."""
+    sys.path.insert(0, os.path.join(source, "scripts"))
+    from report_figures import risk_aversion
+    cases = [("dppo-wang", "wang", [-1.5, -0.5, 0.0, 0.5, 1.5], [-1, -1 / 3, 0, 1 / 3, 1]),
+             ("dppo-cvar", "cvar", [0.1, 0.5, 1.0], [1, 5 / 9, 0]),
+             ("ppo1", "neutral", [0.0, 0.5, 1.0, 2.0], [1, 0.5, 0, -1]),
+             ("ppo2", "wang", [-0.25, 0.0, 0.25], [-1, 0, 1]),
+             ("ppo", "neutral", [0.0], [0])]
+    for algorithm, metric, betas, expected in cases:
+        axis = risk_aversion([{"algorithm": algorithm, "metric": metric, "beta": b} for b in betas])
+        got = [axis(b) for b in betas]
+        if any(abs(g - e) > 1e-12 for g, e in zip(got, expected)):
+            fail("risk axis of %s: %s, expected %s" % (algorithm, got, expected))
+
+
 def main(source, work):
+    check_risk_axis(source)
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     # two runs' step-up tables (each named by its directory), with the critic's approach values
