@@ -172,7 +172,7 @@ def risk_sweep(tables, path):
                 band_plot(ax, [axis(betas[i]) for i in keep], [means[i] for i in keep],
                           [bands[i] for i in keep], "%s (%d)" % (name, len(members)))
         ax.set_title(title)
-        ax.set_xlabel("risk aversion (each method's betas: -1 most seeking, +1 most averse)")
+        ax.set_xlabel("risk aversion (-1 most seeking, +1 most averse)")
         ax.grid(alpha=0.3)
     save(fig, axes, path, 7, 90)
     return ("Risk sweep: the deterministic policy at fixed beta, one line per method, each "
