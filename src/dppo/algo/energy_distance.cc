@@ -27,9 +27,9 @@ struct RowBuffers {
   std::vector<int32_t> position;  // of each sorted x in its row
 };
 
-// `row` ascending: itself when it already is (PPO sorts its targets once per update, and a trained
-// critic's quantiles mostly come out in order), else sorted into `sorted` with each value's
-// position in `position` when given.
+// `row` ascending: itself when it already is (PPO sorts its targets once per update; a critic's
+// quantiles may come out in order), else sorted into `sorted` with each value's position in
+// `position` when given.
 template <typename T>
 const T* ascending(const T* row, int64_t size, std::vector<T>& sorted, RowSorter& sorter,
                    std::vector<int32_t>* position) {
