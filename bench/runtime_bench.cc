@@ -17,6 +17,13 @@
 
 namespace {
 
+// The dense layers' weights and biases for layer widths `widths`.
+size_t layer_floats(const std::vector<uint32_t>& widths) {
+  size_t floats = 0;
+  for (size_t l = 1; l < widths.size(); ++l) floats += widths[l] * (widths[l - 1] + 1);
+  return floats;
+}
+
 // A runtime file with random weights, in the documented format.
 std::vector<uint8_t> random_policy_file(const std::vector<uint32_t>& widths) {
   std::vector<uint8_t> bytes(dppo::runtime::kMagic, dppo::runtime::kMagic + 8);
@@ -33,8 +40,7 @@ std::vector<uint8_t> random_policy_file(const std::vector<uint32_t>& widths) {
   put(widths.data(), 4 * widths.size());
   std::mt19937 rng(1);
   std::normal_distribution<float> normal(0.f, 0.05f);
-  size_t floats = 2 * widths.front();
-  for (size_t l = 1; l < widths.size(); ++l) floats += widths[l] * (widths[l - 1] + 1);
+  const size_t floats = 2 * widths.front() + layer_floats(widths);  // normaliser, then layers
   for (size_t i = 0; i < floats; ++i) {
     const float v = i < widths.front() ? 0.f : (i < 2 * widths.front() ? 1.f : normal(rng));
     put(&v, 4);
@@ -99,7 +105,8 @@ void time_references(size_t floats, int steps) {
 
 int main() {
   using dppo::runtime::Kernel;
-  auto policy = dppo::runtime::Policy::from_bytes(random_policy_file({236, 512, 256, 128, 12}));
+  const std::vector<uint32_t> widths = {236, 512, 256, 128, 12};
+  auto policy = dppo::runtime::Policy::from_bytes(random_policy_file(widths));
   std::printf(
       "runtime act() [236 -> 512 -> 256 -> 128 -> 12], ELU, 19,000 timed calls per kernel\n");
   const std::pair<Kernel, const char*> kernels[] = {
@@ -107,9 +114,7 @@ int main() {
   for (const auto& [kernel, name] : kernels) {
     if (dppo::runtime::cpu_runs(kernel)) time_kernel(policy, kernel, name);
   }
-  size_t weights = 0;
-  const uint32_t widths[] = {236, 512, 256, 128, 12};
-  for (int l = 1; l < 5; ++l) weights += widths[l] * (widths[l - 1] + 1);
+  const size_t weights = layer_floats(widths);
   std::printf("references (%.2f MB of weights):\n", 4e-6 * weights);
   time_references(weights, 6000);
   return 0;
