@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The figures of README: scripts/report.py over what results/ keeps, one report per experiment:
-#   results/report/risky_bridge/  the ten risky_bridge seeds and the critic's calibration
+#   results/report/risky_bridge/  the ten risky_bridge seeds, the baselines and the critic's calibration
 #   results/report/rough/         the rough-terrain quadruped runs, one group per method, and their
 #                                 tables once evaluated
 #   results/report/comparison_flat/  experiment A's training curves, and beside its runs
@@ -20,8 +20,8 @@ report() {
   return 0
 }
 rm -rf results/report
-report results/report/risky_bridge "dppo: risky_bridge (DPPO-Wang, 10 seeds)" \
-  results/risky_bridge_seeds results/calibration/risky_bridge_wang.json
+report results/report/risky_bridge "dppo: risky_bridge (DPPO-Wang on 10 seeds, DPPO-CVaR, PPO)" \
+  results/risky_bridge_seeds results/risky_bridge_baselines results/calibration/risky_bridge_wang.json
 report results/report/rough "dppo: the quadruped on rough terrain" results/locomotion_rough
 report results/report/comparison_flat "dppo: experiment A on flat ground (one budget)" \
   results/algorithm_comparison/flat

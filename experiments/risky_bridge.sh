@@ -1,26 +1,31 @@
 #!/usr/bin/env bash
-# Risk table of the risky_bridge testbed: DPPO-Wang (3 seeds), DPPO-CVaR and PPO, each trained
-# with one thread (two runs at a time on a 2-core machine), evaluated over 2000 episodes per beta.
-#   experiments/risky_bridge.sh [OUT_DIR]      (default runs/experiments/risky_bridge)
+# The baselines of the risky_bridge risk table beside DPPO-Wang's ten seeds
+# (experiments/risky_bridge_seeds.sh): DPPO-CVaR and PPO (expected-value critic), seed 1 each,
+# trained with one thread (both at once; JOBS=1: one after the other) and evaluated over 2000 episodes per
+# beta. Resumable like the seeds: done runs are skipped. Tables and every 10th metrics row go to
+# results/risky_bridge_baselines/.
+#   experiments/risky_bridge.sh [RUN_DIR]      (default runs/experiments/risky_bridge)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-out="${1:-runs/experiments/risky_bridge}"
-mkdir -p "$out"
-dppo=build/dppo
+runs="${1:-runs/experiments/risky_bridge}"
+results=results/risky_bridge_baselines
+dppo="${DPPO:-build/dppo}"
+mkdir -p "$runs" "$results"
 
-train() {  # name config seed
-  local dir="$out/$1"
-  [ -f "$dir/latest.pt" ] && return 0
-  /usr/bin/time -f "$1 wall %e s" $dppo train --config "configs/$2.toml" --set seed="$3" \
-    --threads 1 --out "$dir" > "$out/$1.log" 2>> "$out/times.txt"
+one_run() {  # name config
+  local name=$1 config=configs/$2.toml dir="$runs/$1"
+  [ -f "$results/$name.json" ] && return 0
+  $dppo train --config "$config" --set seed=1 --threads 1 --out "$dir" \
+    $([ -f "$dir/latest.pt" ] && echo --resume) > "$runs/$name.log"
+  awk 'NR % 10 == 0' "$dir/metrics.jsonl" > "$results/$name.metrics.jsonl"
+  $dppo eval --checkpoint "$dir/latest.pt" --episodes 2000 --threads 1 \
+    --out "$results/$name.json.tmp" > /dev/null
+  mv "$results/$name.json.tmp" "$results/$name.json"
 }
 
-train wang_seed1 risky_bridge_wang 1 & train wang_seed2 risky_bridge_wang 2 & wait
-train wang_seed3 risky_bridge_wang 3 & train cvar_seed1 risky_bridge_cvar 1 & wait
-train ppo_seed1 risky_bridge_ppo 1
-cat "$out/times.txt"
-
-for run in wang_seed1 wang_seed2 wang_seed3 cvar_seed1 ppo_seed1; do
-  $dppo eval --run "$out/$run" --episodes 2000 --out "$out/$run.json" | tail -n +2
-done
-python3 experiments/check_risk_table.py "$out"/wang_seed*.json "$out"/cvar_seed1.json
+if [ "${JOBS:-2}" -gt 1 ]; then
+  one_run cvar_seed1 risky_bridge_cvar & one_run ppo_seed1 risky_bridge_ppo & wait
+else
+  one_run cvar_seed1 risky_bridge_cvar && one_run ppo_seed1 risky_bridge_ppo
+fi
+python3 experiments/check_risk_table.py "$results"/cvar_seed1.json
