@@ -12,15 +12,10 @@ results=results/risky_bridge_baselines
 dppo="${DPPO:-build/dppo}"
 mkdir -p "$runs" "$results"
 
+source experiments/risky_bridge_run.sh
+
 one_run() {  # name config
-  local name=$1 config=configs/$2.toml dir="$runs/$1"
-  [ -f "$results/$name.json" ] && return 0
-  $dppo train --config "$config" --set seed=1 --threads 1 --out "$dir" \
-    $([ -f "$dir/latest.pt" ] && echo --resume) > "$runs/$name.log"
-  awk 'NR % 10 == 0' "$dir/metrics.jsonl" > "$results/$name.metrics.jsonl"
-  $dppo eval --checkpoint "$dir/latest.pt" --episodes 2000 --threads 1 \
-    --out "$results/$name.json.tmp" > /dev/null
-  mv "$results/$name.json.tmp" "$results/$name.json"
+  risky_bridge_run "$1" "configs/$2.toml" 1 "$runs/$1" "$results"
 }
 
 if [ "${JOBS:-2}" -gt 1 ]; then

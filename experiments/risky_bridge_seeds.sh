@@ -13,25 +13,11 @@ runs="${2:-runs/risky_bridge_seeds}"
 results=results/risky_bridge_seeds
 dppo="${DPPO:-build/dppo}"
 jobs="${JOBS:-2}"
-config=configs/risky_bridge_wang.toml
-iterations=$(python3 -c 'import sys, tomllib
-print(tomllib.load(open(sys.argv[1], "rb"))["runner"]["iterations"])' "$config")
 mkdir -p "$runs" "$results"
+source experiments/risky_bridge_run.sh
 
 one_seed() {
-  local s=$1 dir="$runs/wang_seed$1"
-  [ -f "$results/wang_seed$s.json" ] && return 0  # evaluated (possibly on another machine)
-  if [ ! -f "$dir/checkpoint_$iterations.pt" ]; then
-    local resume=""
-    [ -f "$dir/latest.pt" ] && resume="--resume"
-    $dppo train --config "$config" --set seed="$s" --threads 1 \
-      --out "$dir" $resume > "$runs/wang_seed$s.log"
-  fi
-  # every 10th iteration of the metrics is enough to draw the training curve
-  awk 'NR % 10 == 0' "$dir/metrics.jsonl" > "$results/wang_seed$s.metrics.jsonl"
-  $dppo eval --checkpoint "$dir/checkpoint_$iterations.pt" --episodes 2000 --threads 1 \
-    --out "$results/wang_seed$s.json.tmp" > /dev/null
-  mv "$results/wang_seed$s.json.tmp" "$results/wang_seed$s.json"
+  risky_bridge_run "wang_seed$1" configs/risky_bridge_wang.toml "$1" "$runs/wang_seed$1" "$results"
 }
 
 for ((s = 1; s <= seeds; s += jobs)); do
