@@ -36,6 +36,10 @@ struct CheckpointOptions {
 LoadedPolicy load_for_evaluation(const std::string& path, const std::vector<std::string>& overrides,
                                  int threads);
 
+// --set key=value (repeatable) on a command that runs a trained policy: the world it is simulated
+// in changes (e.g. --set locomotion.control.torque_limit=60), the policy does not.
+void add_world_overrides(CLI::App& command, std::vector<std::string>& overrides);
+
 void add_train_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_config_command(CLI::App& app);

@@ -49,6 +49,14 @@ std::string CheckpointOptions::path() const {
   return checkpoint.empty() ? run + "/latest.pt" : checkpoint;
 }
 
+void add_world_overrides(CLI::App& command, std::vector<std::string>& overrides) {
+  command
+      .add_option("--set", overrides,
+                  "override a key of the checkpoint's config for the simulated world, e.g. --set "
+                  "locomotion.control.torque_limit=60 (the policy is unchanged)")
+      ->take_all();
+}
+
 LoadedPolicy load_for_evaluation(const std::string& path, const std::vector<std::string>& overrides,
                                  int threads) {
   auto loaded = load_policy(path);

@@ -47,6 +47,7 @@ void add_view_options(CLI::App& command, ViewArgs& args) {
       ->capture_default_str();
   command.add_flag("--no-overlay", args.no_overlay, "hide the text and value-distribution overlay");
   command.add_option("--seed", v.session.seed, "seed of the scene's random terrain");
+  add_world_overrides(command, v.session.world_overrides);
 }
 
 }  // namespace

@@ -278,6 +278,29 @@ TEST(Trials, TheCriticIsReadOnceWhenTheBasePassesTheApproachLine) {
   EXPECT_EQ(tally(run_trials(setup, [](const RobotView&, TrialRecord&) {})).approach.trials, 0);
 }
 
+// The world a trained policy is simulated in can change under it: without torque the robot
+// sinks; a key that does not exist is an error naming it.
+TEST(PlaySession, WorldOverridesChangeTheSimulatedRobot) {
+  auto base_height_after = [](std::vector<std::string> overrides) {
+    SessionOptions options;
+    options.checkpoint = flat_checkpoint();
+    options.world_overrides = std::move(overrides);
+    PlaySession session(options);
+    TeleopState still;
+    while (session.time() < 1.0) session.step(still);
+    return session.data(0)->qpos[2];
+  };
+  const double standing = base_height_after({});
+  EXPECT_GT(standing, 0.4);
+  EXPECT_LT(base_height_after({"locomotion.control.torque_limit=0"}), standing - 0.15);
+  try {
+    base_height_after({"locomotion.control.torque_limt=1"});
+    FAIL();
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("torque_limt"), std::string::npos) << e.what();
+  }
+}
+
 // Poses written into a robot's MuJoCo state on the course scene, judged as after a policy step.
 TEST(Course, JudgesEngagementAndCrossingFromFeetAndBase) {
   SessionOptions options;

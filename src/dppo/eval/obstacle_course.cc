@@ -67,7 +67,8 @@ CourseRow run_route(const CourseOptions& options, const CourseRoute& route, doub
                          .beta = beta,
                          .duration = 2 * length / std::abs(options.speed) + 3.0,
                          .seed = options.seed,
-                         .approach_x = route.edge_x - kApproachDistance - CourseLayout::kStartX};
+                         .approach_x = route.edge_x - kApproachDistance - CourseLayout::kStartX,
+                         .world_overrides = options.world_overrides};
   const auto records = run_trials(setup, [&](const RobotView& robot, TrialRecord& record) {
     judge_course_trial(route, robot, record);
   });

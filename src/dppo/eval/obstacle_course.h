@@ -36,6 +36,7 @@ struct CourseOptions {
   int trials = 20;                  // robots per route and beta
   double speed = 1.0;               // m/s forward command
   uint64_t seed = 1;
+  std::vector<std::string> world_overrides;  // SessionOptions::world_overrides
 };
 
 struct CourseRow {

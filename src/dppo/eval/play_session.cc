@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dppo/config/config_file.h"
 #include "dppo/eval/risk_sweep.h"
 #include "dppo/runner/checkpoint.h"
 
@@ -47,6 +48,8 @@ PlaySession::PlaySession(const SessionOptions& options) : impl_(std::make_unique
   auto& s = *impl_;
   s.loaded = load_checked(options.checkpoint);
   TrainConfig config = s.loaded.config;
+  for (const auto& o : options.world_overrides) apply_override(config, o);
+  validate(config);
   const bool scanning = config.task == "locomotion_rough";
   s.scene = make_play_scene(options.scene, config.locomotion.terrain, options.seed);
   // a policy that reads the height scan needs a height field even on flat ground

@@ -36,6 +36,9 @@ struct SessionOptions {
   uint64_t seed = 1;
   // if set, one robot at each offset (x, y, yaw) from the scene's start, instead of side by side
   std::vector<SpawnPose> start_offsets;
+  // `key=value` overrides of the checkpoint's config for the simulated world (a weaker robot,
+  // other terrain): the policy is the trained one, the world around it changes
+  std::vector<std::string> world_overrides;
 };
 
 class PlaySession {

@@ -21,7 +21,8 @@ StepUpRow run_height(const StepUpOptions& options, double height, double beta) {
                    .beta = beta,
                    .duration = options.duration,
                    .seed = options.seed,
-                   .approach_x = 1.0 - kApproachDistance};
+                   .approach_x = 1.0 - kApproachDistance,
+                   .world_overrides = options.world_overrides};
   const auto records = run_trials(setup, [&](const RobotView& robot, TrialRecord& record) {
     const mjModel* m = robot.model;
     const double edge_x = robot.scene_start.x + 1.0;

@@ -19,6 +19,7 @@ struct StepUpOptions {
   double speed = 1.0;                          // m/s forward command
   double duration = 6.0;                       // s per trial
   uint64_t seed = 1;
+  std::vector<std::string> world_overrides;  // SessionOptions::world_overrides
 };
 
 struct StepUpRow {

@@ -66,6 +66,7 @@ std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher&
   options.fallen_hold = 2 * setup.duration;  // the fallen stay down
   options.seed = setup.seed;
   options.start_offsets = setup.offsets;
+  options.world_overrides = setup.world_overrides;
   PlaySession session(options);
   std::vector<int> feet;
   for (const char* name : {"LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"}) {

@@ -2,12 +2,22 @@
 
 #include <torch/script.h>
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace dppo {
 
 void PdActuator::torques(const double* position_error, const double* velocity, double* out) {
   for (int j = 0; j < kNumJoints; ++j) out[j] = kp_ * position_error[j] - kd_ * velocity[j];
+}
+
+double motor_torque(double torque, double velocity, const ControlConfig& control) {
+  double limit = control.torque_limit;
+  if (control.velocity_limit > 0 && torque * velocity > 0) {
+    limit *= std::max(0.0, 1.0 - std::abs(velocity) / control.velocity_limit);
+  }
+  return std::clamp(torque, -limit, limit);
 }
 
 namespace {

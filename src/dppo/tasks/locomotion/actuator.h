@@ -26,6 +26,12 @@ class PdActuator final : public Actuator {
   double kp_, kd_;
 };
 
+// The torque a joint's motor gives for the actuator's `torque` at joint `velocity`: clipped to
+// control.torque_limit, and when driving (torque along the velocity) to the torque-speed line
+// torque_limit * (1 - |velocity| / velocity_limit) if control.velocity_limit > 0. Braking is
+// not limited below torque_limit.
+double motor_torque(double torque, double velocity, const ControlConfig& control);
+
 // The actuator of a config (control.actuator pd | network); throws std::runtime_error naming
 // control.actuator_network when the network cannot be loaded or has the wrong shape.
 std::unique_ptr<Actuator> make_actuator(const ControlConfig& control);

@@ -57,6 +57,8 @@ std::vector<Field> locomotion_fields(LocomotionConfig& c) {
       {"locomotion.control.kp", &ctl.kp, "N m / rad, PD stiffness", 0, 1e4},
       {"locomotion.control.kd", &ctl.kd, "N m s / rad, PD damping", 0, 1e4},
       {"locomotion.control.torque_limit", &ctl.torque_limit, "N m", 0, 1e4},
+      {"locomotion.control.velocity_limit", &ctl.velocity_limit,
+       "rad/s where the driving torque reaches 0 (linear torque-speed line; 0 = none)", 0, 1e4},
       {"locomotion.control.action_scale", &ctl.action_scale, "rad per unit action", 0, 10},
       {"locomotion.control.sim_dt", &ctl.sim_dt, "s, physics step", 1e-4, 0.05},
       {"locomotion.control.decimation", &ctl.decimation, "physics steps per policy step", 1, 100},

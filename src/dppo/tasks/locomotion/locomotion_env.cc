@@ -146,7 +146,7 @@ void LocomotionEnv::simulate(const float* action) {
     }
     actuator_->torques(error, velocity, tau);
     for (int j = 0; j < kNumJoints; ++j) {
-      torques_[j] = std::clamp(tau[j], -control.torque_limit, control.torque_limit);
+      torques_[j] = motor_torque(tau[j], velocity[j], control);
       data_->ctrl[j] = torques_[j];
     }
     mj_step(model_, data_.get());
