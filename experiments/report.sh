@@ -3,6 +3,7 @@
 #   results/report/risky_bridge/  the ten risky_bridge seeds, the baselines and the critic's calibration
 #   results/report/rough/         the rough-terrain quadruped runs, one group per method, and their
 #                                 tables once evaluated
+#   results/report/weak_robot/    the refusal on a weaker robot (experiments/weak_robot.sh)
 #   results/report/comparison_flat/  experiment A's training curves, and beside its runs
 #                                 results/algorithm_comparison/flat/{table.md,curves.png} (the evaluations)
 #   results/report/comparison_rough/ the same on rough terrain, with the risk sweeps of
@@ -23,6 +24,9 @@ rm -rf results/report
 report results/report/risky_bridge "dppo: risky_bridge (DPPO-Wang on 10 seeds, DPPO-CVaR, PPO)" \
   results/risky_bridge_seeds results/risky_bridge_baselines results/calibration/risky_bridge_wang.json
 report results/report/rough "dppo: the quadruped on rough terrain" results/locomotion_rough
+report results/report/weak_robot "dppo: the alive-x2 policy (80 N m) and its fine-tunes on a 45 N m robot" \
+  results/locomotion_rough/wang_alive2 results/locomotion_rough/weak_t45 \
+  results/locomotion_rough/weak_t45_seed2
 report results/report/comparison_flat "dppo: experiment A on flat ground (one budget)" \
   results/algorithm_comparison/flat
 report results/report/comparison_rough "dppo: experiments A and B on rough terrain (one budget)" \

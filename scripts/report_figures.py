@@ -2,6 +2,7 @@
 mean and 95% band), the risk sweep against beta (the paper's Figure 5), step-up heights and the
 calibration reliability diagram. Each function saves one PNG and returns its caption, or None
 when its inputs hold nothing to draw."""
+import itertools
 import math
 
 import matplotlib
@@ -189,9 +190,12 @@ def step_up(tables, path):
     tables = [t for t in tables if t.kind == "stepup"]
     if len({r["step_height"] for t in tables for r in t.rows}) < 2:
         return None
+    # where height sweeps exist, only they: two-height tables (per checkpoint) would bury them
+    sweeps = [t for t in tables if len({r["step_height"] for r in t.rows}) > 2]
+    tables = sweeps or tables
     fig, axes = grid(3)
     for ax, outcome in zip(axes, ("refusal", "failure", "success")):
-        for t, style in zip(tables, LINE_STYLES):
+        for t, style in zip(tables, itertools.cycle(LINE_STYLES)):
             for beta in sorted({r["beta"] for r in t.rows}):
                 pts = sorted((r["step_height"], r[outcome], r["trials"]) for r in t.rows
                              if r["beta"] == beta)
@@ -206,7 +210,8 @@ def step_up(tables, path):
         ax.grid(alpha=0.3)
     save(fig, axes, path, 7, 90)
     return ("Step-up height sweep: share of trials refused, failed and succeeded per step height "
-            "and beta; the band is the binomial 95% interval.")
+            "and beta (the tables with more than two heights, where there are any); the band is "
+            "the binomial 95% interval.")
 
 
 def beta_colour(beta):

@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# The refusal on a weaker robot: the alive-x2 rough policy (results/locomotion_rough/wang_alive2,
+# iteration 1575) fine-tuned on a robot for which trying a tall step is dangerous, and measured on
+# the step-up test on that robot (README, "Why the averse robot does not refuse").
+#   experiments/weak_robot.sh train NAME   fine-tune (or continue) to ITERATIONS; kept in
+#                                          results/locomotion_rough/weak_NAME/ (latest checkpoint,
+#                                          config, every 10th metrics row)
+#   experiments/weak_robot.sh eval NAME    step-up table at 27 and 41 cm (40 trials, 1.2 m/s) at
+#                                          every 50th iteration the run dir holds and not yet
+#                                          measured (checkpoints/step_up_IT.json), and the 10-50 cm
+#                                          height sweep and the obstacle course (40 trials) at
+#                                          the last (step_up.json, course.json)
+# NAME: t45 (torque limit 45 N m instead of 80) | v12 (a motor's torque-speed line: the driving
+# torque falls linearly from 80 N m at rest to 0 at 12 rad/s).
+# Environment: ITERATIONS (default 1775: 200 past the start), SEED (unset: the start's, 1),
+# THREADS (1), DPPO (build/dppo).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+action="${1:?usage: experiments/weak_robot.sh train|eval NAME}"
+name="${2:?NAME: t45 | v12}"
+case "$name" in
+  t45) setting=locomotion.control.torque_limit=45 ;;
+  v12) setting=locomotion.control.velocity_limit=12 ;;
+  *) echo "unknown NAME '$name' (t45 v12)" >&2; exit 2 ;;
+esac
+# SEED: a second fine-tune from the same start with other episodes and minibatches
+suffix="${SEED:+_seed$SEED}"
+run="runs/experiments/weak_$name$suffix"
+kept="results/locomotion_rough/weak_$name$suffix"
+start="results/locomotion_rough/wang_alive2"
+dppo="${DPPO:-build/dppo}"
+iterations="${ITERATIONS:-1775}"
+
+# the run dir from results/ (a new machine), else from the alive-x2 policy it starts at
+restore() {
+  [ -f "$run/latest.pt" ] && return 0
+  mkdir -p "$run"
+  local from="$kept"
+  [ -f "$kept/latest.pt" ] || from="$start"
+  cp "$from/latest.pt" "$from/config.toml" "$from/metrics.jsonl" "$run/"
+  echo "restored $run from $from"
+}
+
+case "$action" in
+  train)
+    restore
+    $dppo train --resume --out "$run" --set "$setting" --set runner.iterations="$iterations" \
+      --set runner.save_interval=50 --threads "${THREADS:-1}" ${SEED:+--set seed=$SEED}
+    mkdir -p "$kept"
+    cp "$run/latest.pt" "$kept/latest.pt.tmp" && mv "$kept/latest.pt.tmp" "$kept/latest.pt"
+    cp "$run/config.toml" "$kept/config.toml"
+    python3 experiments/trim_metrics.py "$run/metrics.jsonl" --after 1575 > "$kept/metrics.jsonl"
+    ;;
+  eval)
+    restore
+    mkdir -p "$kept/checkpoints"
+    for checkpoint in "$run"/checkpoint_*.pt; do
+      [ -e "$checkpoint" ] || continue
+      it=$(basename "$checkpoint" .pt); it=${it#checkpoint_}
+      out="$kept/checkpoints/step_up_$it.json"
+      [ "$it" -le 1575 ] || [ -f "$out" ] && continue
+      $dppo stepup --checkpoint "$checkpoint" --heights 0.27,0.41 --betas=-1.5,0,1.5 --trials 40 \
+        --speed 1.2 --out "$out.tmp" && mv "$out.tmp" "$out"
+    done
+    if [ ! "$kept/step_up.json" -nt "$kept/latest.pt" ]; then
+      $dppo stepup --checkpoint "$kept/latest.pt" --trials 40 --speed 1.2 --betas=-1.5,0,1.5 \
+        --heights 0.10,0.15,0.20,0.25,0.27,0.30,0.35,0.40,0.41,0.45,0.50 --out "$kept/step_up.json"
+    fi
+    if [ ! "$kept/course.json" -nt "$kept/latest.pt" ]; then
+      $dppo course --checkpoint "$kept/latest.pt" --trials 40 --betas=-1.5,0,1.5 \
+        --out "$kept/course.json"
+    fi
+    ;;
+  *) echo "usage: experiments/weak_robot.sh train|eval NAME" >&2; exit 2 ;;
+esac
