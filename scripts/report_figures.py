@@ -30,6 +30,16 @@ def finite(v):
     return v is not None and isinstance(v, (int, float)) and math.isfinite(v)
 
 
+def seed_band(values):
+    """Mean and band across a group's seeds: the 95% confidence interval from three seeds on;
+    for two, half their range (a t-interval on two values is 12.7 standard errors wide and would
+    flatten every other line of the figure)."""
+    values = [v for v in values if finite(v)]
+    if len(values) == 2:
+        return (values[0] + values[1]) / 2, abs(values[0] - values[1]) / 2
+    return mean_and_band(values)
+
+
 def grid(count, width=4.2, height=3.0):
     cols = min(3, count)
     rows = (count + cols - 1) // cols
@@ -73,13 +83,13 @@ def group_curve(runs, key, x_key):
             for x, v in pts:
                 by_x.setdefault(x, []).append(v)
         xs = sorted(by_x)
-        stats = [mean_and_band(by_x[x]) for x in xs]
+        stats = [seed_band(by_x[x]) for x in xs]
     else:
         end = min(pts[-1][0] for pts in series)
         start = max(pts[0][0] for pts in series)
         xs = list(numpy.linspace(start, end, 60)) if end > start else [start]
         values = [numpy.interp(xs, [p[0] for p in pts], [p[1] for p in pts]) for pts in series]
-        stats = [mean_and_band([float(v[i]) for v in values]) for i in range(len(xs))]
+        stats = [seed_band([float(v[i]) for v in values]) for i in range(len(xs))]
         xs = [x / 60.0 for x in xs]
     return xs, [s[0] for s in stats], [s[1] for s in stats]
 
@@ -105,7 +115,7 @@ def training(runs, path, x_key="iteration"):
     save(fig, axes, path, 7, 90)
     seeds = ", ".join("%s: %d" % (g, len(m)) for g, m in sorted(groups.items()))
     return ("Training curves over %s; runs per group (%s); the band is the 95%% confidence "
-            "interval of the mean across a group's runs." %
+            "interval of the mean across a group's runs (for two runs, half their range)." %
             ("iterations" if x_key == "iteration" else "wall-clock training time", seeds))
 
 
@@ -163,7 +173,7 @@ def risk_sweep(tables, path):
             for b in betas:
                 rows = [r for t in members for r in t.rows if r["beta"] == b and finite(r.get(key))]
                 if len(members) > 1:  # seeds: the band across them
-                    m, h = mean_and_band([r[key] for r in rows])
+                    m, h = seed_band([r[key] for r in rows])
                 else:
                     m, h = (rows[0][key], row_band(rows[0], key)) if rows else (None, None)
                 means.append(m)
@@ -180,7 +190,8 @@ def risk_sweep(tables, path):
             "method's betas scaled to one axis (-1 its most risk-seeking beta, 0 neutral, +1 its "
             "most averse; Wang beta / 1.5, CVaR (1 - alpha) / 0.9, PPO1 (1 - beta), PPO2 "
             "beta / 0.25 with the default betas); the band is the 95% confidence interval across "
-            "seeds (several tables of a method) or across evaluation episodes (one table).")
+            "seeds (several tables of a method; for two, half their range) or across evaluation "
+            "episodes (one table).")
 
 
 LINE_STYLES = ["-", "--", ":", "-."]  # one per table where several share a figure
