@@ -28,6 +28,7 @@ suffix="${SEED:+_seed$SEED}"
 run="runs/experiments/weak_$name$suffix"
 kept="results/locomotion_rough/weak_$name$suffix"
 start="results/locomotion_rough/wang_alive2"
+start_iteration=1575  # of $start: the fine-tune's own rows and checkpoints come after it
 dppo="${DPPO:-build/dppo}"
 iterations="${ITERATIONS:-1775}"
 
@@ -49,7 +50,8 @@ case "$action" in
     mkdir -p "$kept"
     cp "$run/latest.pt" "$kept/latest.pt.tmp" && mv "$kept/latest.pt.tmp" "$kept/latest.pt"
     cp "$run/config.toml" "$kept/config.toml"
-    python3 experiments/trim_metrics.py "$run/metrics.jsonl" --after 1575 > "$kept/metrics.jsonl"
+    python3 experiments/trim_metrics.py "$run/metrics.jsonl" --after "$start_iteration" \
+      > "$kept/metrics.jsonl"
     ;;
   eval)
     restore
@@ -58,7 +60,7 @@ case "$action" in
       [ -e "$checkpoint" ] || continue
       it=$(basename "$checkpoint" .pt); it=${it#checkpoint_}
       out="$kept/checkpoints/step_up_$it.json"
-      [ "$it" -le 1575 ] || [ -f "$out" ] && continue
+      [ "$it" -le "$start_iteration" ] || [ -f "$out" ] && continue
       $dppo stepup --checkpoint "$checkpoint" --heights 0.27,0.41 --betas=-1.5,0,1.5 --trials 40 \
         --speed 1.2 --out "$out.tmp" && mv "$out.tmp" "$out"
     done

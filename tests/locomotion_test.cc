@@ -152,15 +152,15 @@ TEST(Actuator, NetworkActuatorReproducesPd) {
 }
 
 TEST(Actuator, MotorTorqueFollowsTheTorqueSpeedLineWhenDriving) {
-  ControlConfig control;  // 80 N m
+  ControlConfig control;                                 // 80 N m
   EXPECT_DOUBLE_EQ(motor_torque(100, 15, control), 80);  // no velocity limit: only the clip
   EXPECT_DOUBLE_EQ(motor_torque(-30, 15, control), -30);
   control.velocity_limit = 20;
-  EXPECT_DOUBLE_EQ(motor_torque(100, 5, control), 60);     // 80 * (1 - 5 / 20)
+  EXPECT_DOUBLE_EQ(motor_torque(100, 5, control), 60);      // 80 * (1 - 5 / 20)
   EXPECT_DOUBLE_EQ(motor_torque(-100, -10, control), -40);  // symmetric
   EXPECT_DOUBLE_EQ(motor_torque(30, 10, control), 30);      // under the line: unchanged
-  EXPECT_DOUBLE_EQ(motor_torque(100, 25, control), 0);     // past the no-load speed
-  EXPECT_DOUBLE_EQ(motor_torque(-100, 10, control), -80);  // braking: the full limit
+  EXPECT_DOUBLE_EQ(motor_torque(100, 25, control), 0);      // past the no-load speed
+  EXPECT_DOUBLE_EQ(motor_torque(-100, 10, control), -80);   // braking: the full limit
   EXPECT_DOUBLE_EQ(motor_torque(100, 0, control), 80);
 }
 

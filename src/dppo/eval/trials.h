@@ -55,7 +55,7 @@ struct TrialSetup {
   double beta = 0;
   double duration = 6.0;  // s
   uint64_t seed = 1;
-  std::optional<double> approach_x;  // m past the scene's start: where to read the critic
+  std::optional<double> approach_x;          // m past the scene's start: where to read the critic
   std::vector<std::string> world_overrides;  // SessionOptions::world_overrides
 };
 

@@ -38,9 +38,9 @@ struct TerrainConfig {
 };
 
 struct ControlConfig {
-  double kp = 80.0;              // N m / rad
-  double kd = 2.0;               // N m s / rad
-  double torque_limit = 80.0;    // N m
+  double kp = 80.0;            // N m / rad
+  double kd = 2.0;             // N m s / rad
+  double torque_limit = 80.0;  // N m
   // rad/s; > 0: a motor's torque-speed line, the driving torque falls linearly from torque_limit
   // at rest to 0 at this joint speed (legged_gym and the authors: none, 0)
   double velocity_limit = 0.0;
