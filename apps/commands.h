@@ -21,6 +21,7 @@ struct ConfigOptions {
   void add_to(CLI::App& command);
   // defaults < base_file (if any) < --config < --set < --task < --threads; validated
   TrainConfig resolve(const std::string& base_file = "") const;
+  TrainConfig resolve(TrainConfig base) const;  // from `base` instead of a base file
 };
 
 // --checkpoint FILE or --run DIR (meaning DIR/latest.pt): exactly one.

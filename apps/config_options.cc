@@ -28,6 +28,10 @@ void ConfigOptions::add_to(CLI::App& command) {
 TrainConfig ConfigOptions::resolve(const std::string& base_file) const {
   TrainConfig config;
   if (!base_file.empty()) apply_config_file(config, base_file);
+  return resolve(std::move(config));
+}
+
+TrainConfig ConfigOptions::resolve(TrainConfig config) const {
   if (!config_file.empty()) apply_config_file(config, config_file);
   for (const auto& o : overrides) apply_override(config, o);
   if (!task.empty()) config.task = task;

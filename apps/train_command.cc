@@ -35,6 +35,7 @@ struct TrainArgs {
   ConfigOptions config;
   std::string out;
   bool resume = false;
+  std::string start_from;
   int eval_episodes = 0;
   int nproc = 1;
   double timeout_s = 120;
@@ -103,10 +104,16 @@ int run_train(const TrainArgs& args) {
                              " already holds a run: pass --resume to continue it, or "
                              "choose another --out");
   }
-  // a resumed run starts from its own saved config; --config / --set may extend it
-  const bool has_own = leader || !args.resume;
+  // a resumed run starts from its own saved config, a run started from another's checkpoint
+  // from that one's; --config / --set may extend it
+  const bool restores = args.resume || !args.start_from.empty();
+  const bool has_own = leader || !restores;
   TrainConfig config;
-  if (has_own) config = args.config.resolve(args.resume ? (dir / "config.toml").string() : "");
+  if (has_own && !args.start_from.empty()) {
+    config = args.config.resolve(load_policy(args.start_from).config);
+  } else if (has_own) {
+    config = args.config.resolve(args.resume ? (dir / "config.toml").string() : "");
+  }
   if (!collective->alone()) {
     config = agree_on_config(*collective, config, has_own, args.config.threads);
   }
@@ -116,7 +123,8 @@ int run_train(const TrainArgs& args) {
     if (!collective->alone()) std::cout << " on " << collective->size() << " ranks";
     std::cout << "\n";
   }
-  const TrainOptions options{dir, args.resume, &g_stop_requested, leader, collective};
+  const TrainOptions options{dir,    args.resume, &g_stop_requested,
+                             leader, collective,  args.start_from};
   const TrainResult result = train(config, options);
   if (!collective->alone()) {
     std::printf("rank %d: %lld iterations, parameters fingerprint %016llx\n", collective->rank(),
@@ -152,7 +160,17 @@ void add_train_command(CLI::App& app) {
   auto args = std::make_shared<TrainArgs>();
   args->config.add_to(*command);
   command->add_option("--out", args->out, "run directory")->required();
-  command->add_flag("--resume", args->resume, "continue the run in --out from its latest.pt");
+  auto* resume =
+      command->add_flag("--resume", args->resume, "continue the run in --out from its latest.pt");
+  command
+      ->add_option("--start-from", args->start_from,
+                   "a new run that continues another run's checkpoint under a changed config "
+                   "(a fine-tune): its config (--config / --set change it), policy weights (a "
+                   "critic that now sees beta starts with a zero weight on it), iteration count "
+                   "and curriculum, with a fresh optimiser; runner.iterations counts the start's "
+                   "iterations too")
+      ->check(CLI::ExistingFile)
+      ->excludes(resume);
   command
       ->add_option("--nproc", args->nproc,
                    "start N local ranks of one data-parallel run (each with its own envs and "

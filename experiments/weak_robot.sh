@@ -11,17 +11,24 @@
 #                                          height sweep and the obstacle course (40 trials) at
 #                                          the last (step_up.json, course.json)
 # NAME: t45 (torque limit 45 N m instead of 80) | v12 (a motor's torque-speed line: the driving
-# torque falls linearly from 80 N m at rest to 0 at 12 rad/s).
+# torque falls linearly from 80 N m at rest to 0 at 12 rad/s): both resume a copy of the start
+# (its optimiser state goes on) | t45s (45 N m, a new run with `dppo train --start-from`: a fresh
+# optimiser) | t45b (as t45s, and the critic sees beta: policy.critic_sees_beta, its weight on
+# beta starting at zero).
 # Environment: ITERATIONS (default 1775: 200 past the start), SEED (unset: the start's, 1),
 # THREADS (1), DPPO (build/dppo).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 action="${1:?usage: experiments/weak_robot.sh train|eval NAME}"
 name="${2:?NAME: t45 | v12}"
+weak=(--set locomotion.control.torque_limit=45)
+start_from=1  # a new run with --start-from (else a resumed copy of the start)
 case "$name" in
-  t45) setting=locomotion.control.torque_limit=45 ;;
-  v12) setting=locomotion.control.velocity_limit=12 ;;
-  *) echo "unknown NAME '$name' (t45 v12)" >&2; exit 2 ;;
+  t45) settings=("${weak[@]}") start_from=0 ;;
+  v12) settings=(--set locomotion.control.velocity_limit=12) start_from=0 ;;
+  t45s) settings=("${weak[@]}") ;;
+  t45b) settings=("${weak[@]}" --set policy.critic_sees_beta=true) ;;
+  *) echo "unknown NAME '$name' (t45 v12 t45s t45b)" >&2; exit 2 ;;
 esac
 # SEED: a second fine-tune from the same start with other episodes and minibatches
 suffix="${SEED:+_seed$SEED}"
@@ -32,12 +39,14 @@ start_iteration=1575  # of $start: the fine-tune's own rows and checkpoints come
 dppo="${DPPO:-build/dppo}"
 iterations="${ITERATIONS:-1775}"
 
-# the run dir from results/ (a new machine), else from the alive-x2 policy it starts at
+# the run dir from results/ (a new machine), else (a run that resumes a copy) from the alive-x2
+# policy it starts at
 restore() {
   [ -f "$run/latest.pt" ] && return 0
-  mkdir -p "$run"
   local from="$kept"
   [ -f "$kept/latest.pt" ] || from="$start"
+  [ "$from" = "$start" ] && [ "$start_from" = 1 ] && return 0
+  mkdir -p "$run"
   cp "$from/latest.pt" "$from/config.toml" "$from/metrics.jsonl" "$run/"
   echo "restored $run from $from"
 }
@@ -45,7 +54,9 @@ restore() {
 case "$action" in
   train)
     restore
-    $dppo train --resume --out "$run" --set "$setting" --set runner.iterations="$iterations" \
+    begin=(--resume)
+    [ -f "$run/latest.pt" ] || begin=(--start-from "$start/latest.pt")
+    $dppo train "${begin[@]}" --out "$run" "${settings[@]}" --set runner.iterations="$iterations" \
       --set runner.save_interval=50 --threads "${THREADS:-1}" ${SEED:+--set seed=$SEED}
     mkdir -p "$kept"
     cp "$run/latest.pt" "$kept/latest.pt.tmp" && mv "$kept/latest.pt.tmp" "$kept/latest.pt"

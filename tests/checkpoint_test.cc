@@ -63,6 +63,60 @@ TEST(Checkpoint, RoundTripGivesIdenticalActionsValuesAndState) {
   EXPECT_TRUE(torch::equal(other->normalizer->mean(), policy->normalizer->mean()));
 }
 
+// A fine-tune in which the critic now sees beta starts as exactly the saved policy: the same
+// actions, normaliser and values, whatever beta is; the runner's state carries over, the
+// optimiser's schedule does not.
+TEST(Checkpoint, StartingFromAnotherRunWidensTheCriticByAZeroBetaWeight) {
+  torch::manual_seed(1);
+  TrainConfig config;
+  config.critic.num_quantiles = 5;
+  const PolicyShape shape{4, 2, 1, config.critic.outputs()};
+  ActorCritic policy(shape, config.policy);
+  policy->update_normalizer(torch::randn({64, 4}) * 2 - 1);
+  Ppo ppo(policy, config.ppo, config.critic, config.risk.metric, 1, 2, 42);
+  ppo.set_learning_rate(3e-4);
+  const auto dir = temp_dir("start_from");
+  save_checkpoint(dir / "c.pt", config, ppo, {17, 1000, 2.5, {3, 1, 4}});
+
+  TrainConfig sees = config;
+  sees.policy.critic_sees_beta = true;
+  ActorCritic widened(shape, sees.policy);
+  Ppo fine_tune(widened, sees.ppo, sees.critic, sees.risk.metric, 1, 2, 7);
+  const auto state =
+      start_from_checkpoint(read_regular_file(dir / "c.pt"), dir / "c.pt", fine_tune);
+  EXPECT_EQ(state.iteration, 17);
+  EXPECT_EQ(state.total_steps, 1000);
+  EXPECT_EQ(state.env_state, (std::vector<int64_t>{3, 1, 4}));
+  EXPECT_DOUBLE_EQ(fine_tune.learning_rate(), sees.ppo.learning_rate);
+
+  torch::NoGradGuard no_grad;
+  ASSERT_EQ(widened->critic_columns().numel(), 4);
+  auto obs = torch::randn({6, 4});
+  EXPECT_TRUE(torch::equal(widened->normalize(obs), policy->normalize(obs)));
+  EXPECT_TRUE(torch::equal(widened->deterministic_action(obs), policy->deterministic_action(obs)));
+  for (double beta : {-1.5, 0.0, 2.0}) {
+    obs.select(1, 1).fill_(beta);
+    EXPECT_TRUE(torch::allclose(widened->critic_values(obs), policy->critic_values(obs)))
+        << "beta " << beta;
+  }
+  // the widened critic does read beta: a weight on its column changes the values
+  widened->critic->named_parameters()[0].value().select(1, 1).fill_(0.5);
+  EXPECT_FALSE(torch::allclose(widened->critic_values(obs), policy->critic_values(obs)));
+
+  // any other difference is an error naming the checkpoint and the tensor
+  TrainConfig wider = config;
+  wider.policy.critic_hidden = {7};
+  ActorCritic other(shape, wider.policy);
+  Ppo other_ppo(other, wider.ppo, wider.critic, wider.risk.metric, 1, 2, 7);
+  try {
+    start_from_checkpoint(read_regular_file(dir / "c.pt"), dir / "c.pt", other_ppo);
+    ADD_FAILURE() << "a critic of another width was adopted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("c.pt"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("critic.0.weight"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Checkpoint, BrokenFilesGiveClearErrors) {
   const auto dir = temp_dir("broken");
   EXPECT_THROW(load_policy(dir / "missing.pt"), std::runtime_error);

@@ -89,6 +89,33 @@ TEST(Cli, TrainsResumesAndEvaluates) {
   EXPECT_NE(r.output.find("actor only"), std::string::npos) << r.output;
 }
 
+// A fine-tune from another run's checkpoint: its config with the --set changes, its iteration
+// count; the start's run directory is left as it was.
+TEST(Cli, ANewRunStartsFromAnotherRunsCheckpoint) {
+  const auto start = fresh_dir("start_from_a"), tune = fresh_dir("start_from_b");
+  auto r = run("train " + kTiny + "--set runner.iterations=2 --out " + start.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto before = read(start / "metrics.jsonl");
+  r = run("train --start-from " + (start / "latest.pt").string() +
+          " --set policy.critic_sees_beta=true --set runner.iterations=4 --out " + tune.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("it     3/4"), std::string::npos) << r.output;
+  EXPECT_EQ(count_lines(tune / "metrics.jsonl"), 2);
+  const auto config = read(tune / "config.toml");
+  EXPECT_NE(config.find("critic_sees_beta = true"), std::string::npos) << config;
+  EXPECT_NE(config.find("num_envs = 16"), std::string::npos) << "the start's config";
+  EXPECT_EQ(read(start / "metrics.jsonl"), before);
+
+  r = run("train --start-from " + (start / "latest.pt").string() + " --resume --out " +
+          tune.string());
+  EXPECT_NE(r.exit_code, 0) << "--start-from with --resume";
+  r = run("train --start-from " + (start / "latest.pt").string() +
+          " --set critic.num_quantiles=9 --set runner.iterations=4 --out " +
+          fresh_dir("start_from_c").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("critic."), std::string::npos) << r.output;
+}
+
 TEST(Cli, TrainsAndEvaluatesTheQuadruped) {
   const auto dir = fresh_dir("quadruped");
   auto r =

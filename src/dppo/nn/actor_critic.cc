@@ -1,5 +1,8 @@
 #include "dppo/nn/actor_critic.h"
 
+#include <sstream>
+#include <stdexcept>
+
 namespace dppo {
 
 ActorCriticImpl::ActorCriticImpl(const PolicyShape& shape, const PolicyConfig& config)
@@ -53,6 +56,53 @@ torch::Tensor ActorCriticImpl::critic_values(const torch::Tensor& obs) {
 torch::Tensor ActorCriticImpl::q_input(const torch::Tensor& obs,
                                        const torch::Tensor& squashed_actions) const {
   return torch::cat({obs.index_select(1, critic_columns_), squashed_actions}, 1);
+}
+
+namespace {
+
+std::string sizes_text(const torch::Tensor& t) {
+  std::ostringstream out;
+  out << t.sizes();
+  return out.str();
+}
+
+// `source`'s first critic weight [H, C] with a zero column where `target`'s critic reads beta,
+// or undefined when the two critics read the same columns
+torch::Tensor widened_for_beta(const ActorCriticImpl& source, const ActorCriticImpl& target,
+                               const torch::Tensor& weight) {
+  const int64_t beta = target.shape().beta_column;
+  const auto reads = [beta](const ActorCriticImpl& p) {
+    return beta >= 0 && (p.critic_columns() == beta).any().item<bool>();
+  };
+  if (!reads(target) || reads(source)) return {};
+  const int64_t at = (target.critic_columns() < beta).sum().item<int64_t>();
+  const auto zero = torch::zeros({weight.size(0), 1}, weight.options());
+  return torch::cat({weight.narrow(1, 0, at), zero, weight.narrow(1, at, weight.size(1) - at)}, 1);
+}
+
+}  // namespace
+
+void copy_policy_weights(const ActorCriticImpl& source, ActorCriticImpl& target) {
+  torch::NoGradGuard no_grad;
+  const std::string first_critic_weight = "critic." + target.critic->named_parameters().keys()[0];
+  auto from = source.named_parameters();
+  for (const auto& item : source.named_buffers()) from.insert(item.key(), item.value());
+  auto to = target.named_parameters();
+  for (const auto& item : target.named_buffers()) to.insert(item.key(), item.value());
+  for (auto& item : to) {
+    const torch::Tensor* found = from.find(item.key());
+    if (found == nullptr) throw std::runtime_error("the start policy has no " + item.key());
+    torch::Tensor value = *found;
+    if (item.key() == first_critic_weight) {
+      const auto widened = widened_for_beta(source, target, value);
+      if (widened.defined()) value = widened;
+    }
+    if (!value.sizes().equals(item.value().sizes())) {
+      throw std::runtime_error("the start policy's " + item.key() + " is " + sizes_text(*found) +
+                               ", the config makes it " + sizes_text(item.value()));
+    }
+    item.value().copy_(value);
+  }
 }
 
 }  // namespace dppo

@@ -54,4 +54,11 @@ class ActorCriticImpl : public torch::nn::Module {
 };
 TORCH_MODULE(ActorCritic);
 
+// Copies `source`'s weights (parameters and normaliser statistics) into `target`: another run's
+// policy as the start of a new run. Every tensor must have the same name and shape in both, but
+// one: a critic that reads beta where `source`'s did not (policy.critic_sees_beta turned on) gets
+// a zero weight on that column, so that it starts as exactly `source`'s critic. Throws
+// std::runtime_error naming the first tensor that does not fit.
+void copy_policy_weights(const ActorCriticImpl& source, ActorCriticImpl& target);
+
 }  // namespace dppo

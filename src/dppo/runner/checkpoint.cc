@@ -161,6 +161,28 @@ TrainingState restore_checkpoint(const std::string& bytes, const std::filesystem
   });
 }
 
+TrainingState start_from_checkpoint(const std::string& bytes, const std::filesystem::path& path,
+                                    Algorithm& algorithm) {
+  torch::serialize::InputArchive archive;
+  open_archive(archive, bytes, path);
+  return reading(path, [&] {
+    const PolicyShape shape = read_shape(archive);
+    if (shape.squashed() || algorithm.policy()->shape().squashed()) {
+      throw std::runtime_error(path.string() +
+                               ": a SAC-family run cannot start from another run's policy (its "
+                               "target critics and replay buffer do not carry over)");
+    }
+    ActorCritic source(shape, read_config(archive, path).policy);
+    load_module_checked(archive, "policy", *source);
+    try {
+      copy_policy_weights(*source, *algorithm.policy());
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(path.string() + ": " + e.what());
+    }
+    return read_state(archive);
+  });
+}
+
 LoadedPolicy load_policy(const std::filesystem::path& path) {
   torch::serialize::InputArchive archive;
   open_archive(archive, read_checkpoint_file(path), path);

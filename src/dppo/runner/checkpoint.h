@@ -34,6 +34,14 @@ TrainingState restore_checkpoint(const std::filesystem::path& path, Algorithm& a
 TrainingState restore_checkpoint(const std::string& bytes, const std::filesystem::path& path,
                                  Algorithm& algorithm);
 
+// A new run that starts where the checkpoint's left off, under a changed config (a fine-tune):
+// its policy's weights (copy_policy_weights: a critic may now see beta) and the runner's state
+// (iteration, steps, curriculum) carry over; the optimiser, random generator and schedules start
+// fresh. SAC-family checkpoints are refused (their target critics and replay buffer do not carry
+// over). `path` names the checkpoint in errors.
+TrainingState start_from_checkpoint(const std::string& bytes, const std::filesystem::path& path,
+                                    Algorithm& algorithm);
+
 // A policy rebuilt from a checkpoint alone, with the config it was trained with.
 struct LoadedPolicy {
   TrainConfig config;

@@ -187,12 +187,14 @@ void Loop::open_run_directory() {
   if (config_.runner.tensorboard) tensorboard_.emplace(options_.run_dir);
 }
 
-// Rank 0 reads latest.pt and every rank restores from its bytes; ranks > 0 then draw their own
-// random streams.
+// Rank 0 reads latest.pt (or the checkpoint a new run starts from) and every rank restores from
+// its bytes; ranks > 0 then draw their own random streams.
 void Loop::restore() {
-  const auto latest = options_.run_dir / "latest.pt";
-  const std::string bytes = collective_->broadcast(leader_ ? read_regular_file(latest) : "");
-  state_ = restore_checkpoint(bytes, latest, *algorithm_);
+  const bool resume = options_.resume;
+  const auto from = resume ? options_.run_dir / "latest.pt" : options_.start_from;
+  const std::string bytes = collective_->broadcast(leader_ ? read_regular_file(from) : "");
+  state_ = resume ? restore_checkpoint(bytes, from, *algorithm_)
+                  : start_from_checkpoint(bytes, from, *algorithm_);
   if (!leader_) {
     algorithm_->reseed(rank_seed(mix_seed(config_.seed, state_.iteration), collective_->rank()));
   }
@@ -202,12 +204,13 @@ TrainResult Loop::run() {
   std::optional<RunDirLock> lock;
   if (leader_) lock.emplace(options_.run_dir);
   const auto latest = options_.run_dir / "latest.pt";
-  if (options_.resume) restore();
+  const bool restored = options_.resume || !options_.start_from.empty();
+  if (restored) restore();
   if (leader_) open_run_directory();
   check_ranks_agree("at the start");
   // a resumed run starts fresh episodes, seeded by where it resumes (every rank its own), on the
   // curriculum each rank had
-  if (options_.resume) restore_curriculum(state_.env_state);
+  if (restored) restore_curriculum(state_.env_state);
   env_->reset(rank_seed(mix_seed(config_.seed, state_.iteration), collective_->rank()));
   env_->set_trained_steps(state_.total_steps / (env_->num_envs() * collective_->size()));
   const auto summary = algorithm_->summary();

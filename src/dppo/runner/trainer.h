@@ -26,6 +26,8 @@ struct TrainOptions {
   // The ranks of a distributed run (null: alone). Rank 0 alone touches run_dir: it reads the
   // checkpoint to resume from and hands it to the others, writes metrics and checkpoints.
   std::shared_ptr<Collective> collective;
+  // not resuming: a new run from this checkpoint's policy and state (start_from_checkpoint)
+  std::filesystem::path start_from;
 };
 
 struct TrainResult {
