@@ -26,7 +26,8 @@ report results/report/risky_bridge "dppo: risky_bridge (DPPO-Wang on 10 seeds, D
 report results/report/rough "dppo: the quadruped on rough terrain" results/locomotion_rough
 report results/report/weak_robot "dppo: the alive-x2 policy (80 N m) and its fine-tunes on a 45 N m robot" \
   results/locomotion_rough/wang_alive2 results/locomotion_rough/weak_t45 \
-  results/locomotion_rough/weak_t45_seed2
+  results/locomotion_rough/weak_t45_seed2 results/locomotion_rough/weak_t45s \
+  results/locomotion_rough/weak_t45b
 report results/report/comparison_flat "dppo: experiment A on flat ground (one budget)" \
   results/algorithm_comparison/flat
 report results/report/comparison_rough "dppo: experiments A and B on rough terrain (one budget)" \

@@ -14,7 +14,8 @@
 # torque falls linearly from 80 N m at rest to 0 at 12 rad/s): both resume a copy of the start
 # (its optimiser state goes on) | t45s (45 N m, a new run with `dppo train --start-from`: a fresh
 # optimiser) | t45b (as t45s, and the critic sees beta: policy.critic_sees_beta, its weight on
-# beta starting at zero).
+# beta starting at zero) | t45p (as t45s, and a fall costs every beta its expected value, not
+# its distorted one: ppo.terminal_premium).
 # Environment: ITERATIONS (default 1775: 200 past the start), SEED (unset: the start's, 1),
 # THREADS (1), DPPO (build/dppo).
 set -euo pipefail
@@ -28,7 +29,8 @@ case "$name" in
   v12) settings=(--set locomotion.control.velocity_limit=12) start_from=0 ;;
   t45s) settings=("${weak[@]}") ;;
   t45b) settings=("${weak[@]}" --set policy.critic_sees_beta=true) ;;
-  *) echo "unknown NAME '$name' (t45 v12 t45s t45b)" >&2; exit 2 ;;
+  t45p) settings=("${weak[@]}" --set ppo.terminal_premium=true) ;;
+  *) echo "unknown NAME '$name' (t45 v12 t45s t45b t45p)" >&2; exit 2 ;;
 esac
 # SEED: a second fine-tune from the same start with other episodes and minibatches
 suffix="${SEED:+_seed$SEED}"

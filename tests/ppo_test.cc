@@ -108,6 +108,37 @@ TEST(Ppo, DistributionalGaeRunsOnTheDistortedValueOfEachSamplesBeta) {
                               2 + 0.9f * torch::tensor({6.f, 7.f, 8.f, 9.f})));
 }
 
+// With ppo.terminal_premium a terminal step bootstraps its own premium V_beta(s) - E Z(s): the
+// advantage there is r - E Z(s) + (gamma - 1) * premium instead of r - V_beta(s); the other
+// steps and the critic's targets are unchanged.
+TEST(Ppo, TerminalPremiumChargesAnEndAtTheExpectedValue) {
+  const auto values = torch::tensor({{{3.f, 0.f, 2.f, 1.f}},
+                                     {{1.f, 5.f, 2.f, 0.f}},
+                                     {{4.f, 0.f, 1.f, 3.f}}});  // terminal row: mean 2
+  auto rollout_of = [&](TinyPpo& s) {
+    Rollout r = three_steps(s.shape, values, torch::zeros({3, 1, 4}),
+                            torch::tensor({{2.f, 2.f, 2.f, 2.f}}));
+    r.beta = column({1.0, -0.5, 1.5});
+    auto generator = at::make_generator<at::CPUGeneratorImpl>(3);
+    s.ppo->compute_targets(r, generator);
+    return r;
+  };
+  TinyPpo paper(CriticKind::kQuantile, 4), premium(CriticKind::kQuantile, 4);
+  premium.config.ppo.terminal_premium = true;
+  premium.ppo = std::make_unique<Ppo>(premium.policy, premium.config.ppo, premium.config.critic,
+                                      premium.config.risk.metric, 1, 3, 1);
+  const Rollout a = rollout_of(paper), b = rollout_of(premium);
+  const double v = distorted_value(RiskMetric::kWang, 1.5, {4, 0, 1, 3});
+  ASSERT_LT(v, 2.0 - 0.5) << "averse: well below the mean";
+  EXPECT_NEAR(a.advantages[2][0].item<double>(), 3 - v, 1e-5);
+  EXPECT_NEAR(b.advantages[2][0].item<double>(), 3 - 2.0 + (0.9 - 1) * (v - 2.0), 1e-5);
+  // step 1 timed out (the recursion is cut there): its advantage and everything's targets agree
+  for (int t : {0, 1}) {
+    EXPECT_NEAR(a.advantages[t][0].item<double>(), b.advantages[t][0].item<double>(), 1e-6) << t;
+  }
+  EXPECT_TRUE(torch::equal(a.value_targets, b.value_targets));
+}
+
 TEST(Ppo, UpdateNeedsAFullRolloutAndReportsItsStats) {
   TinyPpo s(CriticKind::kQuantile, 5, 2, 2);
   const auto obs = torch::randn({2, 3});

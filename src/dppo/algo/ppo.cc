@@ -122,7 +122,12 @@ void Ppo::compute_targets(Rollout& r, torch::Generator& generator) const {
   const auto done = torch::clamp_max(r.terminated + r.timed_out, 1.0);
   const auto values = risk_values(r.values, r.beta);
   const auto next_values = risk_values(next, r.beta);
-  auto advantages = generalized_advantages(r.rewards, values, next_values, r.terminated, done,
+  auto rewards = r.rewards;
+  if (ppo_.terminal_premium && critic_.distributional()) {
+    // the premium of a quantile critic: its distorted value minus its mean
+    rewards = rewards + ppo_.gamma * r.terminated * (values - r.values.mean(-1));
+  }
+  auto advantages = generalized_advantages(rewards, values, next_values, r.terminated, done,
                                            ppo_.gamma, ppo_.lambda);
   if (critic_.distributional()) {
     // sorted once: every value loss is blind to the order of the targets, and the energy

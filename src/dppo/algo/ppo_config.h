@@ -45,6 +45,12 @@ struct PpoConfig {
   double desired_kl = 0.01;
   double gamma = 0.99;
   double lambda = 0.95;  // GAE
+  // What a terminal step bootstraps in a risk-distorted GAE. false (the paper): nothing, so that
+  // ending an episode costs a policy its distorted value V_beta(s), which is lower the more
+  // averse beta is: a fall is cheaper to the averse policy than to the seeking one. true: the
+  // state's own risk premium V_beta(s) - E Z(s), so that ending costs every beta about the
+  // expected value E Z(s) (distributional critic only; the value targets are unchanged).
+  bool terminal_premium = false;
   bool normalize_advantages = true;
 };
 

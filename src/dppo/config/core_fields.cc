@@ -52,6 +52,9 @@ std::vector<Field> core_fields(TrainConfig& c) {
       {"ppo.desired_kl", &c.ppo.desired_kl, "KL target of the adaptive schedule", 1e-9, 10},
       {"ppo.gamma", &c.ppo.gamma, "discount factor", 0, 1},
       {"ppo.lambda", &c.ppo.lambda, "GAE lambda", 0, 1},
+      {"ppo.terminal_premium", &c.ppo.terminal_premium,
+       "a terminal step bootstraps its state's risk premium V_beta - E Z, not 0 (false: the "
+       "paper; a fall then costs the averse policy less than the seeking one)"},
       {"ppo.normalize_advantages", &c.ppo.normalize_advantages, "advantages to mean 0, std 1"},
       {"sac.actor_learning_rate", &c.sac.actor_learning_rate, "actor Adam learning rate", 1e-9, 1},
       {"sac.critic_learning_rate", &c.sac.critic_learning_rate, "critics' Adam learning rate", 1e-9,
