@@ -8,8 +8,8 @@ risky_bridge_run() {
   local name=$1 config=$2 seed=$3 dir=$4 results=$5
   [ -f "$results/$name.json" ] && return 0
   local iterations
-  iterations=$(python3 -c 'import sys, tomllib
-print(tomllib.load(open(sys.argv[1], "rb"))["runner"]["iterations"])' "$config")
+  iterations=$($dppo config --config "$config" | python3 -c 'import sys, tomllib
+print(tomllib.loads(sys.stdin.read())["runner"]["iterations"])')
   if [ ! -f "$dir/checkpoint_$iterations.pt" ]; then
     $dppo train --config "$config" --set seed="$seed" --threads 1 --out "$dir" \
       $([ -f "$dir/latest.pt" ] && echo --resume) > "$dir.log"

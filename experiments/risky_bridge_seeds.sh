@@ -6,18 +6,21 @@
 # continues (--resume) to them. Results (tables, trimmed metrics) go to
 # results/risky_bridge_seeds/.
 #   experiments/risky_bridge_seeds.sh [SEEDS] [RUN_DIR]     (default 10, runs/risky_bridge_seeds)
+# CONFIG=FILE RESULTS=DIR: the same campaign of a variant of the recipe (a config whose base is
+# the recipe's), its tables in DIR.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seeds="${1:-10}"
 runs="${2:-runs/risky_bridge_seeds}"
-results=results/risky_bridge_seeds
+config="${CONFIG:-configs/risky_bridge_wang.toml}"
+results="${RESULTS:-results/risky_bridge_seeds}"
 dppo="${DPPO:-build/dppo}"
 jobs="${JOBS:-2}"
 mkdir -p "$runs" "$results"
 source experiments/risky_bridge_run.sh
 
 one_seed() {
-  risky_bridge_run "wang_seed$1" configs/risky_bridge_wang.toml "$1" "$runs/wang_seed$1" "$results"
+  risky_bridge_run "wang_seed$1" "$config" "$1" "$runs/wang_seed$1" "$results"
 }
 
 for ((s = 1; s <= seeds; s += jobs)); do
