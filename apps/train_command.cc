@@ -110,7 +110,7 @@ int run_train(const TrainArgs& args) {
   const bool has_own = leader || !restores;
   TrainConfig config;
   if (has_own && !args.start_from.empty()) {
-    config = args.config.resolve(load_policy(args.start_from).config);
+    config = args.config.resolve(checkpoint_config(args.start_from));
   } else if (has_own) {
     config = args.config.resolve(args.resume ? (dir / "config.toml").string() : "");
   }

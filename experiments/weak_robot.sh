@@ -21,7 +21,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 action="${1:?usage: experiments/weak_robot.sh train|eval NAME}"
-name="${2:?NAME: t45 | v12}"
+name="${2:?NAME: t45 | v12 | t45s | t45b | t45p}"
 weak=(--set locomotion.control.torque_limit=45)
 start_from=1  # a new run with --start-from (else a resumed copy of the start)
 case "$name" in

@@ -1,6 +1,5 @@
 #include "dppo/nn/actor_critic.h"
 
-#include <sstream>
 #include <stdexcept>
 
 namespace dppo {
@@ -60,12 +59,6 @@ torch::Tensor ActorCriticImpl::q_input(const torch::Tensor& obs,
 
 namespace {
 
-std::string sizes_text(const torch::Tensor& t) {
-  std::ostringstream out;
-  out << t.sizes();
-  return out.str();
-}
-
 // `source`'s first critic weight [H, C] with a zero column where `target`'s critic reads beta,
 // or undefined when the two critics read the same columns
 torch::Tensor widened_for_beta(const ActorCriticImpl& source, const ActorCriticImpl& target,
@@ -98,8 +91,8 @@ void copy_policy_weights(const ActorCriticImpl& source, ActorCriticImpl& target)
       if (widened.defined()) value = widened;
     }
     if (!value.sizes().equals(item.value().sizes())) {
-      throw std::runtime_error("the start policy's " + item.key() + " is " + sizes_text(*found) +
-                               ", the config makes it " + sizes_text(item.value()));
+      throw std::runtime_error(c10::str("the start policy's ", item.key(), " is ", found->sizes(),
+                                        ", the config makes it ", item.value().sizes()));
     }
     item.value().copy_(value);
   }

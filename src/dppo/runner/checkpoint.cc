@@ -183,6 +183,12 @@ TrainingState start_from_checkpoint(const std::string& bytes, const std::filesys
   });
 }
 
+TrainConfig checkpoint_config(const std::filesystem::path& path) {
+  torch::serialize::InputArchive archive;
+  open_archive(archive, read_checkpoint_file(path), path);
+  return reading(path, [&] { return read_config(archive, path); });
+}
+
 LoadedPolicy load_policy(const std::filesystem::path& path) {
   torch::serialize::InputArchive archive;
   open_archive(archive, read_checkpoint_file(path), path);

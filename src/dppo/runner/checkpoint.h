@@ -42,6 +42,9 @@ TrainingState restore_checkpoint(const std::string& bytes, const std::filesystem
 TrainingState start_from_checkpoint(const std::string& bytes, const std::filesystem::path& path,
                                     Algorithm& algorithm);
 
+// The config a checkpoint was trained with (nothing else of it is read).
+TrainConfig checkpoint_config(const std::filesystem::path& path);
+
 // A policy rebuilt from a checkpoint alone, with the config it was trained with.
 struct LoadedPolicy {
   TrainConfig config;
