@@ -10,6 +10,8 @@
 #                                 results/algorithm_comparison/flat/{table.md,curves.png} (the evaluations)
 #   results/report/comparison_rough/ the same on rough terrain, with the risk sweeps of
 #                                 `algorithm_comparison.sh sweep rough` (experiment B)
+#   results/report/experiment_b/  experiment B's figure: the DPPO family at N = 200 quantiles
+#                                 and the PPO baselines (experiment_b_n100/: the family at N = 100)
 #   experiments/report.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -37,6 +39,11 @@ report results/report/comparison_flat "dppo: experiment A on flat ground (one bu
   results/algorithm_comparison/flat
 report results/report/comparison_rough "dppo: experiments A and B on rough terrain (one budget)" \
   results/algorithm_comparison/rough
+rough=results/algorithm_comparison/rough
+report results/report/experiment_b "dppo: experiment B, the DPPO family at N = 200 quantiles and the PPO baselines" \
+  "$rough"/{dppo_wang_n200,dppo_wang_qh_n200,dppo_wang_srl_n200,dppo_wang_1step_n200,dppo_cvar_n200,ppo,ppo1,ppo2}
+report results/report/experiment_b_n100 "dppo: experiment B, the DPPO family at N = 100 quantiles" \
+  "$rough"/{dppo_wang,dppo_wang_qh,dppo_wang_srl,dppo_wang_1step,dppo_cvar,dppo_wang_raw_obs}
 for terrain in flat rough; do
   if [ -d "results/algorithm_comparison/$terrain" ]; then
     /usr/bin/python3 experiments/comparison_table.py "results/algorithm_comparison/$terrain" > /dev/null
