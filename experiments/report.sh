@@ -41,9 +41,9 @@ report results/report/comparison_rough "dppo: experiments A and B on rough terra
   results/algorithm_comparison/rough
 rough=results/algorithm_comparison/rough
 report results/report/experiment_b "dppo: experiment B, the DPPO family at N = 200 quantiles and the PPO baselines" \
-  "$rough"/{dppo_wang_n200,dppo_wang_qh_n200,dppo_wang_srl_n200,dppo_wang_1step_n200,dppo_cvar_n200,ppo,ppo1,ppo2}
+  "$rough"/{dppo_wang,dppo_wang_qh,dppo_wang_srl,dppo_wang_1step,dppo_cvar,ppo,ppo1,ppo2}
 report results/report/experiment_b_n100 "dppo: experiment B, the DPPO family at N = 100 quantiles" \
-  "$rough"/{dppo_wang,dppo_wang_qh,dppo_wang_srl,dppo_wang_1step,dppo_cvar,dppo_wang_raw_obs}
+  "$rough"/{dppo_wang_n100,dppo_wang_qh_n100,dppo_wang_srl_n100,dppo_wang_1step_n100,dppo_cvar_n100,dppo_wang_raw_obs}
 for terrain in flat rough; do
   if [ -d "results/algorithm_comparison/$terrain" ]; then
     /usr/bin/python3 experiments/comparison_table.py "results/algorithm_comparison/$terrain" > /dev/null
