@@ -4,8 +4,8 @@
 #   results/report/rough/         the rough-terrain quadruped runs, one group per method, and their
 #                                 tables once evaluated
 #   results/report/weak_robot/    the refusal on a weaker robot (experiments/weak_robot.sh)
-#   results/report/weak_robot_variants/  its fine-tunes t45s, t45b, t45p (a fresh optimiser; the
-#                                 critic seeing beta; ppo.terminal_premium)
+#   results/report/weak_robot_variants/  its fine-tunes t45s, t45b (two seeds), t45p (a fresh
+#                                 optimiser; the critic seeing beta; ppo.terminal_premium)
 #   results/report/comparison_flat/  experiment A's training curves, and beside its runs
 #                                 results/algorithm_comparison/flat/{table.md,curves.png} (the evaluations)
 #   results/report/comparison_rough/ the same on rough terrain, with the risk sweeps of
@@ -34,7 +34,7 @@ report results/report/weak_robot "dppo: the alive-x2 policy (80 N m) and its fin
 report results/report/weak_robot_variants \
   "dppo: fine-tunes on the 45 N m robot from a fresh optimiser: as before, the critic seeing beta, a fall at the expected value" \
   results/locomotion_rough/weak_t45s results/locomotion_rough/weak_t45b \
-  results/locomotion_rough/weak_t45p
+  results/locomotion_rough/weak_t45b_seed2 results/locomotion_rough/weak_t45p
 report results/report/comparison_flat "dppo: experiment A on flat ground (one budget)" \
   results/algorithm_comparison/flat
 report results/report/comparison_rough "dppo: experiments A and B on rough terrain (one budget)" \
