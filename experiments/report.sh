@@ -37,9 +37,9 @@ report results/report/weak_robot_variants \
   results/locomotion_rough/weak_t45b_seed2 results/locomotion_rough/weak_t45p
 report results/report/comparison_flat "dppo: experiment A on flat ground (one budget)" \
   results/algorithm_comparison/flat
-report results/report/comparison_rough "dppo: experiments A and B on rough terrain (one budget)" \
-  results/algorithm_comparison/rough
 rough=results/algorithm_comparison/rough
+report results/report/comparison_rough "dppo: experiments A and B on rough terrain (one budget)" \
+  "$rough"
 report results/report/experiment_b "dppo: experiment B, the DPPO family at N = 200 quantiles and the PPO baselines" \
   "$rough"/{dppo_wang,dppo_wang_qh,dppo_wang_srl,dppo_wang_1step,dppo_cvar,ppo,ppo1,ppo2}
 report results/report/experiment_b_n100 "dppo: experiment B, the DPPO family at N = 100 quantiles" \
