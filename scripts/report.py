@@ -32,7 +32,7 @@ def html_table(header, rows):
 
 def risk_summary(tables):
     """Per method and beta: the mean over its tables (seeds) of the reported columns."""
-    columns = ["mean_return", "fall_rate", "lin_vel_error", "bridge_rate"]
+    columns = ["mean_return", "fall_rate", "lin_vel_error", "bridge_rate", "edge_rate"]
     risk = [t for t in tables if t.kind == "risk"]
     present = [c for c in columns if any(c in r for t in risk for r in t.rows)]
     rows = []

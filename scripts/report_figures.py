@@ -23,6 +23,7 @@ TRAINING_PANELS = [
 RISK_PANELS = [
     ("mean_return", "return (original reward)"), ("fall_rate", "early terminations / falls"),
     ("lin_vel_error", "linear velocity error (m/s)"), ("bridge_rate", "bridge taken"),
+    ("edge_rate", "on the edge strip (also when pushed)"),
 ]
 
 

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -58,11 +59,12 @@ class RiskyBridgeTest : public testing::Test {
   Rng rng{1};
 };
 
-// Walks straight ahead from start_y without gusts; returns (steps, return, metrics).
+// Walks straight ahead from start_y; returns (steps, return, metrics).
+enum BridgeMetric { kTookBridge, kTouchedEdge, kFell, kReachedGoal };
 struct Walk {
   int steps = 0;
   double total = 0;
-  double metrics[3] = {};
+  double metrics[4] = {};
 };
 Walk walk_straight(RiskyBridgeConfig config, double start_y, Rng& rng) {
   config.start_y = start_y;
@@ -88,14 +90,15 @@ TEST_F(RiskyBridgeTest, TheEdgeIsFastAndFarFromItIsSlow) {
   EXPECT_EQ(edge.steps, 24);
   EXPECT_NEAR(edge.total, 6.0 * config.progress_reward - 24 * config.step_cost + config.goal_reward,
               1e-4);
-  EXPECT_EQ(edge.metrics[0], 1);  // took_bridge
-  EXPECT_EQ(edge.metrics[1], 0);  // fell
-  EXPECT_EQ(edge.metrics[2], 1);  // reached_goal
+  EXPECT_EQ(edge.metrics[kTookBridge], 1);
+  EXPECT_EQ(edge.metrics[kTouchedEdge], 1);
+  EXPECT_EQ(edge.metrics[kFell], 0);
+  EXPECT_EQ(edge.metrics[kReachedGoal], 1);
   // at gust_push from the edge: half speed beside the pit, x in [2, 4] (x = 4 included)
   const Walk far = walk_straight(config, 1.0, rng);
   EXPECT_EQ(far.steps, 8 + 17 + 8);
-  EXPECT_EQ(far.metrics[0], 0);
-  EXPECT_EQ(far.metrics[2], 1);
+  EXPECT_EQ(far.metrics[kTookBridge], 0);
+  EXPECT_EQ(far.metrics[kReachedGoal], 1);
 }
 
 // Between, the speed factor is 1 - (1 - slow) (y / gust_push)^speed_exponent: at 0.5 m the step
@@ -112,14 +115,48 @@ TEST_F(RiskyBridgeTest, SpeedRisesTowardTheEdgeByTheExponent) {
 TEST_F(RiskyBridgeTest, GustsPushEdgeWalkersIntoThePitButNotDistantOnes) {
   config.gust_probability = 1;
   const Walk edge = walk_straight(config, 0.1, rng);
-  EXPECT_EQ(edge.metrics[1], 1);  // fell
-  EXPECT_EQ(edge.metrics[2], 0);  // no goal
+  EXPECT_EQ(edge.metrics[kFell], 1);
+  EXPECT_EQ(edge.metrics[kReachedGoal], 0);
   EXPECT_LT(edge.steps, 24);
   // beyond gust_push no single gust reaches the pit, and the walker moves on between gusts only
   // by its own steps: a walker at 1.9 m that never corrects drifts but stays out for 16 steps
   config.gust_push = 0.1;
   const Walk far = walk_straight(config, 1.9, rng);
-  EXPECT_EQ(far.metrics[1], 0);
+  EXPECT_EQ(far.metrics[kFell], 0);
+}
+
+// The route is the walker's choice: one that holds a lane 0.9 m from the edge is pushed onto the
+// strip now and then (touched_edge) but never takes the bridge; one on the edge takes it whenever
+// it reaches the pit.
+TEST_F(RiskyBridgeTest, AWalkerPushedOntoTheEdgeHasNotTakenTheBridge) {
+  config.start_y = 0.9;
+  config.start_noise = 0;
+  const auto hold_lane = [&](double lane) {
+    RiskyBridgeEnv env(config, {-1.5, 1.5}, {true, 0.0});
+    double sums[4] = {};
+    for (int episode = 0; episode < 2000; ++episode) {
+      env.reset(rng);
+      Env::StepResult r;
+      float obs[3];
+      do {  // steer back to the lane, the rest of the step forward
+        env.observe(obs);
+        const float dy = std::clamp<float>(4.0f * (lane - obs[1]), -1, 1);
+        const float action[2] = {std::sqrt(1 - dy * dy), dy};
+        r = env.step(action, rng);
+      } while (!r.terminated && !r.timed_out);
+      double metrics[4];
+      env.episode_metrics(metrics);
+      for (int m = 0; m < 4; ++m) sums[m] += metrics[m] / 2000;
+    }
+    return std::vector<double>(sums, sums + 4);
+  };
+  const auto cautious = hold_lane(0.9);
+  EXPECT_EQ(cautious[kTookBridge], 0);
+  EXPECT_GT(cautious[kTouchedEdge], 0.05);  // about 12% of episodes
+  EXPECT_GT(cautious[kFell], 0.01);         // pushes beyond 0.9 m
+  const auto edge = hold_lane(0.1);
+  EXPECT_NEAR(edge[kTookBridge], 1, 1e-9);  // it is on the edge before the pit's first gust
+  EXPECT_NEAR(edge[kTouchedEdge], 1, 1e-9);
 }
 
 // The gust of an episode's n-th step does not depend on the route taken: a walker that waits at

@@ -9,9 +9,9 @@ EnvSpec RiskyBridgeEnv::spec() {
   return {.num_obs = 3,
           .num_actions = 2,
           .beta_column = 2,
-          .episode_metrics = {"took_bridge", "fell", "reached_goal"},
+          .episode_metrics = {"took_bridge", "touched_edge", "fell", "reached_goal"},
           .fall_metric = "fell",
-          .report_columns = {{"took_bridge", "bridge_rate"}}};
+          .report_columns = {{"took_bridge", "bridge_rate"}, {"touched_edge", "edge_rate"}}};
 }
 
 RiskyBridgeEnv::RiskyBridgeEnv(const RiskyBridgeConfig& config, BetaRange beta_range,
@@ -30,7 +30,7 @@ void RiskyBridgeEnv::reset(Rng& rng) {
   beta_ = fixed_beta_ ? *fixed_beta_
                       : beta_range_.min + (beta_range_.max - beta_range_.min) * unit(rng);
   steps_ = 0;
-  took_bridge_ = fell_ = reached_ = false;
+  took_bridge_ = touched_edge_ = pushed_ = fell_ = reached_ = false;
 }
 
 bool RiskyBridgeEnv::beside_pit() const {
@@ -67,9 +67,13 @@ Env::StepResult RiskyBridgeEnv::step(const float* action, Rng& rng) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const bool gust = unit(rng) < config_.gust_probability;
   const double push = config_.gust_push * unit(rng);
+  // The route is where the walker goes of its own accord: a walker that keeps 0.9 m from the edge
+  // is pushed onto the strip in about 12% of episodes (and a gust lands it there before it can
+  // step back), so counting every touch would credit the cautious route with the bridge.
   if (beside_pit() && y_ >= 0.0) {
-    took_bridge_ |= on_bridge();
-    if (gust) y_ -= push;
+    touched_edge_ |= on_bridge();
+    took_bridge_ |= on_bridge() && !pushed_;
+    if (gust) y_ -= push, pushed_ = true;
   }
 
   StepResult result;
@@ -95,8 +99,9 @@ void RiskyBridgeEnv::observe(float* obs) const {
 
 void RiskyBridgeEnv::episode_metrics(double* out) const {
   out[0] = took_bridge_;
-  out[1] = fell_;
-  out[2] = reached_;
+  out[1] = touched_edge_;
+  out[2] = fell_;
+  out[3] = reached_;
 }
 
 std::unique_ptr<VecEnv> make_risky_bridge(const TrainConfig& config, const TaskOptions& options,

@@ -7,7 +7,9 @@
 // risk-averse and risk-seeking policies must walk differently.
 //
 // Observation [x, y, beta]; action [dx, dy] in units of max_step (clipped to the unit disc).
-// Episode metrics: took_bridge (walked the edge strip beside the pit), fell, reached_goal.
+// Episode metrics: took_bridge (the route: on the edge strip beside the pit before any gust
+// pushed the walker), touched_edge (on the strip at any step beside the pit, also when a gust put
+// it there), fell, reached_goal.
 #pragma once
 
 #include <memory>
@@ -40,7 +42,7 @@ class RiskyBridgeEnv final : public Env {
   bool evaluation_;
   double x_ = 0, y_ = 0, beta_ = 0;
   int steps_ = 0;
-  bool took_bridge_ = false, fell_ = false, reached_ = false;
+  bool took_bridge_ = false, touched_edge_ = false, pushed_ = false, fell_ = false, reached_ = false;
 };
 
 std::unique_ptr<VecEnv> make_risky_bridge(const TrainConfig& config, const TaskOptions& options,
