@@ -5,7 +5,8 @@
 #                                 tables once evaluated
 #   results/report/weak_robot/    the refusal on a weaker robot (experiments/weak_robot.sh)
 #   results/report/weak_robot_variants/  its fine-tunes t45s, t45b (two seeds), t45p (a fresh
-#                                 optimiser; the critic seeing beta; ppo.terminal_premium)
+#                                 optimiser; the critic seeing beta; ppo.terminal_premium), and
+#                                 p80 (ppo.terminal_premium on the 80 N m robot)
 #   results/report/comparison_flat/  experiment A's training curves, and beside its runs
 #                                 results/algorithm_comparison/flat/{table.md,curves.png} (the evaluations)
 #   results/report/comparison_rough/ the same on rough terrain, with the risk sweeps of
@@ -32,9 +33,10 @@ report results/report/weak_robot "dppo: the alive-x2 policy (80 N m) and its fin
   results/locomotion_rough/wang_alive2 results/locomotion_rough/weak_t45 \
   results/locomotion_rough/weak_t45_seed2
 report results/report/weak_robot_variants \
-  "dppo: fine-tunes on the 45 N m robot from a fresh optimiser: as before, the critic seeing beta, a fall at the expected value" \
+  "dppo: fine-tunes from a fresh optimiser on the 45 N m robot (as before, the critic seeing beta, a fall at the expected value) and on the 80 N m one (a fall at the expected value)" \
   results/locomotion_rough/weak_t45s results/locomotion_rough/weak_t45b \
-  results/locomotion_rough/weak_t45b_seed2 results/locomotion_rough/weak_t45p
+  results/locomotion_rough/weak_t45b_seed2 results/locomotion_rough/weak_t45p \
+  results/locomotion_rough/weak_p80
 report results/report/comparison_flat "dppo: experiment A on flat ground (one budget)" \
   results/algorithm_comparison/flat
 rough=results/algorithm_comparison/rough
