@@ -42,7 +42,8 @@ class RiskyBridgeEnv final : public Env {
   bool evaluation_;
   double x_ = 0, y_ = 0, beta_ = 0;
   int steps_ = 0;
-  bool took_bridge_ = false, touched_edge_ = false, pushed_ = false, fell_ = false, reached_ = false;
+  bool took_bridge_ = false, touched_edge_ = false, pushed_ = false, fell_ = false,
+       reached_ = false;
 };
 
 std::unique_ptr<VecEnv> make_risky_bridge(const TrainConfig& config, const TaskOptions& options,
