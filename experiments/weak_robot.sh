@@ -17,13 +17,16 @@
 # beta starting at zero) | t45p (as t45s, and a fall costs every beta its expected value, not
 # its distorted one: ppo.terminal_premium) | p80 (as t45p on the unchanged 80 N m robot, which
 # climbs 41 cm: a fall dearer to the averse robot and cheaper to the seeking one where trying
-# is a choice rather than beyond the robot).
+# is a choice rather than beyond the robot) | f80 (as p80, and a fall pays
+# locomotion.rewards.termination = -5, more than the expected value it loses there, about 3:
+# a low mode of the return distribution where a fall is likely, which Wang's distortion weighs
+# by beta).
 # Environment: ITERATIONS (default 1775: 200 past the start), SEED (unset: the start's, 1),
 # THREADS (1), DPPO (build/dppo).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 action="${1:?usage: experiments/weak_robot.sh train|eval NAME}"
-name="${2:?NAME: t45 | v12 | t45s | t45b | t45p | p80}"
+name="${2:?NAME: t45 | v12 | t45s | t45b | t45p | p80 | f80}"
 weak=(--set locomotion.control.torque_limit=45)
 start_from=1  # a new run with --start-from (else a resumed copy of the start)
 case "$name" in
@@ -33,7 +36,8 @@ case "$name" in
   t45b) settings=("${weak[@]}" --set policy.critic_sees_beta=true) ;;
   t45p) settings=("${weak[@]}" --set ppo.terminal_premium=true) ;;
   p80) settings=(--set ppo.terminal_premium=true) ;;
-  *) echo "unknown NAME '$name' (t45 v12 t45s t45b t45p p80)" >&2; exit 2 ;;
+  f80) settings=(--set ppo.terminal_premium=true --set locomotion.rewards.termination=-5) ;;
+  *) echo "unknown NAME '$name' (t45 v12 t45s t45b t45p p80 f80)" >&2; exit 2 ;;
 esac
 # SEED: a second fine-tune from the same start with other episodes and minibatches
 suffix="${SEED:+_seed$SEED}"

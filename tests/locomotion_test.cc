@@ -381,6 +381,47 @@ TEST(LocomotionEnv, ContactOverflowIsCountedPerStep) {
   EXPECT_GT(overflow(2), 0.8);   // every step but the first, when it touches down (8 of 9 here)
 }
 
+// rewards.termination is paid once, at a fall and not at a timeout, and is not part of the
+// original reward evaluations score: a robot made to sink (too few contacts) and one that stands
+// until its episode ends, each beside a twin without the penalty.
+TEST(LocomotionEnv, TerminationRewardIsPaidAtAFallOnly) {
+  const auto rewards = [](int nconmax, double termination) {
+    TrainConfig config;
+    config.task = "locomotion_rough";
+    config.locomotion.terrain = small_terrain();
+    config.locomotion.episode_length = 0.4;  // 20 policy steps
+    config.locomotion.rewards.termination = termination;
+    auto world = make_locomotion_world(config, {true, 0.0}, true);
+    for (auto& model : world->models) model->nconmax = nconmax;
+    LocomotionEnv env(world, 0);
+    Rng rng(1);
+    env.reset(rng);
+    const float zero[kNumJoints] = {};
+    std::vector<double> out;
+    for (bool done = false; !done;) {
+      const auto result = env.step(zero, rng);
+      out.push_back(result.reward);
+      done = result.terminated || result.timed_out;
+      if (result.terminated) out.push_back(1e9);  // marks a fall
+    }
+    std::vector<double> metrics(locomotion_spec(*world).episode_metrics.size());
+    env.episode_metrics(metrics.data());
+    out.push_back(metrics[8]);  // the original return
+    return out;
+  };
+  const auto sinks = rewards(2, -5.0), sinks_plain = rewards(2, 0.0);
+  ASSERT_EQ(sinks.size(), sinks_plain.size());
+  ASSERT_GE(sinks.size(), 3u);
+  const size_t fall = sinks.size() - 3;  // the reward of the step it fell at
+  ASSERT_EQ(sinks[fall + 1], 1e9);
+  for (size_t k = 0; k < fall; ++k) EXPECT_FLOAT_EQ(sinks[k], sinks_plain[k]) << k;
+  EXPECT_NEAR(sinks[fall] - sinks_plain[fall], -5.0, 1e-5);
+  EXPECT_DOUBLE_EQ(sinks.back(), sinks_plain.back());
+  const auto stands = rewards(40, -5.0), stands_plain = rewards(40, 0.0);
+  EXPECT_EQ(stands.size(), 21u);  // 20 steps to the timeout and the return, no fall
+  EXPECT_EQ(stands, stands_plain);
+}
+
 // Collisions cost per contact point; legged_gym counts bodies. With the robot pushed into the
 // terrain, the tracker's counts match a recount from MuJoCo's contact list, and a capsule lying
 // across the height field's triangles touches it at several points.

@@ -104,6 +104,8 @@ std::vector<Field> locomotion_fields(LocomotionConfig& c) {
        "N, a contact costs 1 + |F| / this", 1e-3, 1e9},
       {"locomotion.rewards.collision_max", &r.collision_max, "cap of one contact's cost", 0, 1e9},
       {"locomotion.rewards.only_positive", &r.only_positive, "clip the summed reward at 0"},
+      {"locomotion.rewards.termination", &r.termination,
+       "reward of a fall (not a timeout), after the clip; 0 = the paper", -1e6, 1e6},
       {"locomotion.rewards.penalty_start", &r.penalty_start,
        "curriculum: initial factor of the torque / joint motion penalties", 0, 1},
       {"locomotion.rewards.penalty_steps", &r.penalty_steps,

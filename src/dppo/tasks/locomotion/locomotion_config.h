@@ -93,6 +93,10 @@ struct RewardsConfig {
   double collision_force = 200.0;  // N
   double collision_max = 5.0;
   bool only_positive = true;  // clip the summed reward at 0 (legged_gym)
+  // reward of a fall (an episode's end that is not a timeout), added after the clip as legged_gym
+  // adds its termination term, and left out of the original reward that evaluations score; in
+  // reward units (legged_gym's scale x dt). 0: the paper, whose fall costs only the alive reward
+  double termination = 0.0;
   // curriculum on joint motion and torque penalties (torques, dof_acc, action_rate): their scale
   // grows linearly from penalty_start x to 1 x over penalty_steps policy steps of each env
   double penalty_start = 0.25;

@@ -268,6 +268,7 @@ Env::StepResult LocomotionEnv::step(const float* action, Rng& rng) {
 
   // leaving the terrain is a timeout: nothing the robot did wrong
   result.terminated = base_contact_ || unstable_;
+  if (result.terminated) result.reward += static_cast<float>(config_.rewards.termination);
   result.timed_out = steps_ >= world_->max_steps || outside_terrain();
   if (!unstable_) {
     const auto observe_start = std::chrono::steady_clock::now();
