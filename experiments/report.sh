@@ -7,6 +7,7 @@
 #   results/report/weak_robot_variants/  its fine-tunes t45s, t45b (two seeds), t45p (a fresh
 #                                 optimiser; the critic seeing beta; ppo.terminal_premium), and
 #                                 p80 (ppo.terminal_premium on the 80 N m robot)
+#   results/report/weak_robot_f80/  f80: p80 with a reward for a fall, three seeds
 #   results/report/comparison_flat/  experiment A's training curves, and beside its runs
 #                                 results/algorithm_comparison/flat/{table.md,curves.png} (the evaluations)
 #   results/report/comparison_rough/ the same on rough terrain, with the risk sweeps of
@@ -37,6 +38,10 @@ report results/report/weak_robot_variants \
   results/locomotion_rough/weak_t45s results/locomotion_rough/weak_t45b \
   results/locomotion_rough/weak_t45b_seed2 results/locomotion_rough/weak_t45p \
   results/locomotion_rough/weak_p80
+report results/report/weak_robot_f80 \
+  "dppo: the 80 N m robot fine-tuned with a reward of -5 for a fall (f80), three seeds" \
+  results/locomotion_rough/weak_f80 results/locomotion_rough/weak_f80_seed2 \
+  results/locomotion_rough/weak_f80_seed3
 report results/report/comparison_flat "dppo: experiment A on flat ground (one budget)" \
   results/algorithm_comparison/flat
 rough=results/algorithm_comparison/rough
