@@ -351,21 +351,32 @@ TEST(LocomotionEnv, SpecsAndEpisodeMetrics) {
   EXPECT_EQ(world->models.size(), 17u);  // nominal + 16 randomised
 }
 
+// The rough world of small_terrain() for evaluation with a contact buffer of nconmax: below the
+// four contacts its feet make, the robot sinks and falls.
+std::shared_ptr<const LocomotionWorld> world_with_contacts(TrainConfig config, int nconmax) {
+  config.task = "locomotion_rough";
+  config.locomotion.terrain = small_terrain();
+  auto world = make_locomotion_world(config, {true, 0.0}, true);
+  for (auto& model : world->models) model->nconmax = nconmax;
+  return world;
+}
+
+// The column of an episode metric, by name.
+long metric_column(const LocomotionWorld& world, const std::string& name) {
+  const auto metrics = locomotion_spec(world).episode_metrics;
+  const long column = std::find(metrics.begin(), metrics.end(), name) - metrics.begin();
+  EXPECT_LT(column, static_cast<long>(metrics.size())) << name;
+  return column;
+}
+
 // The share of steps whose physics dropped contacts (the model's nconmax / njmax were full) is an
 // episode metric: none for a robot standing on the terrain; every step from touch-down on once the
 // contact buffer holds fewer contacts than its four feet make.
 TEST(LocomotionEnv, ContactOverflowIsCountedPerStep) {
-  TrainConfig config;
-  config.task = "locomotion_rough";
-  config.locomotion.terrain = small_terrain();
   const auto overflow = [&](int nconmax) {
-    auto world = make_locomotion_world(config, {true, 0.0}, true);
-    for (auto& model : world->models) model->nconmax = nconmax;
+    const auto world = world_with_contacts(TrainConfig{}, nconmax);
     const auto spec = locomotion_spec(*world);
-    const auto column =
-        std::find(spec.episode_metrics.begin(), spec.episode_metrics.end(), "contact_overflow") -
-        spec.episode_metrics.begin();
-    EXPECT_LT(column, static_cast<long>(spec.episode_metrics.size()));
+    const long column = metric_column(*world, "contact_overflow");
     LocomotionEnv env(world, 0);
     Rng rng(1);
     env.reset(rng);
@@ -385,41 +396,44 @@ TEST(LocomotionEnv, ContactOverflowIsCountedPerStep) {
 // original reward evaluations score: a robot made to sink (too few contacts) and one that stands
 // until its episode ends, each beside a twin without the penalty.
 TEST(LocomotionEnv, TerminationRewardIsPaidAtAFallOnly) {
-  const auto rewards = [](int nconmax, double termination) {
+  struct Episode {
+    std::vector<double> rewards;
+    bool fell = false;
+    double original_return = 0;
+  };
+  const auto run = [](int nconmax, double termination) {
     TrainConfig config;
-    config.task = "locomotion_rough";
-    config.locomotion.terrain = small_terrain();
     config.locomotion.episode_length = 0.4;  // 20 policy steps
     config.locomotion.rewards.termination = termination;
-    auto world = make_locomotion_world(config, {true, 0.0}, true);
-    for (auto& model : world->models) model->nconmax = nconmax;
+    const auto world = world_with_contacts(config, nconmax);
     LocomotionEnv env(world, 0);
     Rng rng(1);
     env.reset(rng);
     const float zero[kNumJoints] = {};
-    std::vector<double> out;
+    Episode episode;
     for (bool done = false; !done;) {
       const auto result = env.step(zero, rng);
-      out.push_back(result.reward);
+      episode.rewards.push_back(result.reward);
+      episode.fell = result.terminated;
       done = result.terminated || result.timed_out;
-      if (result.terminated) out.push_back(1e9);  // marks a fall
     }
     std::vector<double> metrics(locomotion_spec(*world).episode_metrics.size());
     env.episode_metrics(metrics.data());
-    out.push_back(metrics[8]);  // the original return
-    return out;
+    episode.original_return = metrics.at(metric_column(*world, "original_return"));
+    return episode;
   };
-  const auto sinks = rewards(2, -5.0), sinks_plain = rewards(2, 0.0);
-  ASSERT_EQ(sinks.size(), sinks_plain.size());
-  ASSERT_GE(sinks.size(), 3u);
-  const size_t fall = sinks.size() - 3;  // the reward of the step it fell at
-  ASSERT_EQ(sinks[fall + 1], 1e9);
-  for (size_t k = 0; k < fall; ++k) EXPECT_FLOAT_EQ(sinks[k], sinks_plain[k]) << k;
-  EXPECT_NEAR(sinks[fall] - sinks_plain[fall], -5.0, 1e-5);
-  EXPECT_DOUBLE_EQ(sinks.back(), sinks_plain.back());
-  const auto stands = rewards(40, -5.0), stands_plain = rewards(40, 0.0);
-  EXPECT_EQ(stands.size(), 21u);  // 20 steps to the timeout and the return, no fall
-  EXPECT_EQ(stands, stands_plain);
+  const Episode sinks = run(2, -5.0), sinks_plain = run(2, 0.0);
+  ASSERT_TRUE(sinks.fell);
+  ASSERT_EQ(sinks.rewards.size(), sinks_plain.rewards.size());
+  const size_t fall = sinks.rewards.size() - 1;  // the step it fell at
+  for (size_t k = 0; k < fall; ++k) EXPECT_FLOAT_EQ(sinks.rewards[k], sinks_plain.rewards[k]) << k;
+  EXPECT_NEAR(sinks.rewards[fall] - sinks_plain.rewards[fall], -5.0, 1e-5);
+  EXPECT_DOUBLE_EQ(sinks.original_return, sinks_plain.original_return);
+  const Episode stands = run(40, -5.0), stands_plain = run(40, 0.0);
+  EXPECT_FALSE(stands.fell);
+  EXPECT_EQ(stands.rewards.size(), 20u);  // to the timeout
+  EXPECT_EQ(stands.rewards, stands_plain.rewards);
+  EXPECT_DOUBLE_EQ(stands.original_return, stands_plain.original_return);
 }
 
 // Collisions cost per contact point; legged_gym counts bodies. With the robot pushed into the
