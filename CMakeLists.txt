@@ -13,6 +13,8 @@ option(DPPO_WITH_VIZ "build dppo play / record (GLFW, EGL)" ON)
 string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" DPPO_TOP_LEVEL)
 option(DPPO_BUILD_TESTS "build the tests" ${DPPO_TOP_LEVEL})
 option(DPPO_BUILD_BENCHMARKS "build the benchmarks" ${DPPO_TOP_LEVEL})
+# the Python module `dppo` (pybind11, numpy, Debian's python3-torch): on where they are found
+option(DPPO_WITH_PYTHON "build the Python module (build/python/dppo)" ON)
 
 if(NOT DPPO_TOP_LEVEL)
   # embedded: the dependencies' imported targets must be visible where dppo::dppo is linked
@@ -63,6 +65,10 @@ target_link_libraries(dppo PUBLIC ${TORCH_LIBRARIES} mujoco::mujoco tomlplusplus
                                   dppo_events ${GLOO_LIBRARY})
 target_include_directories(dppo PRIVATE ${GLOO_INCLUDE_DIR})
 target_compile_options(dppo PUBLIC -Wall -Wextra -Wno-unused-parameter)
+# position-independent code, so that the Python module (python/) can link the library into a
+# shared object; its users compile with -fPIC too, as the precompiled header they reuse was
+set_target_properties(dppo dppo_events PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(dppo INTERFACE -fPIC)
 # LibTorch headers cost ~15 s per file; one precompiled header serves the library, app and tests.
 target_precompile_headers(dppo PRIVATE <torch/torch.h>)
 # the one file that runs at::parallel_for: compiled with OpenMP (the team is made by the header
@@ -105,6 +111,10 @@ if(DPPO_BUILD_BENCHMARKS)
   if(benchmark_FOUND)
     add_subdirectory(bench)
   endif()
+endif()
+
+if(DPPO_WITH_PYTHON)
+  add_subdirectory(python)
 endif()
 
 # the runtime example needs nothing but the standard library and the runtime header

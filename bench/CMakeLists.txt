@@ -20,3 +20,8 @@ target_precompile_headers(terrain_geometry_bench REUSE_FROM dppo)
 add_executable(allreduce_bench allreduce_bench.cc)
 target_link_libraries(allreduce_bench PRIVATE dppo)
 target_precompile_headers(allreduce_bench REUSE_FROM dppo)
+
+# MuJoCo's solver and contact settings (locomotion.physics.*): speed and effect on the motion
+add_executable(physics_bench physics_bench.cc)
+target_link_libraries(physics_bench PRIVATE dppo)
+target_precompile_headers(physics_bench REUSE_FROM dppo)

@@ -1,8 +1,7 @@
 // Speed of the locomotion task on this machine, next to the raw physics of the same model and
 // terrain measured in the same run:
 //   build/bench/locomotion_bench [--envs 4096] [--steps 50] [--variant flat|rough|hfield_flat|all]
-//   build/bench/locomotion_bench --variant solver [--envs 512]   the solver settings' cost and
-//   effect
+// (MuJoCo's solver and contact settings: bench/physics_bench.cc)
 // Prints, per variant: raw mj_step/s (1 and 2 threads, with MuJoCo's collision and solver
 // shares), env policy steps/s (1 and 2 threads) and what they cost on top of mj_step, the split
 // of step() into physics / observation / the rest, memory per env, and actor inference time.
@@ -15,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_clock.h"
 #include "dppo/env/thread_pool.h"
 #include "dppo/nn/actor_critic.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
@@ -23,14 +23,9 @@
 namespace dppo {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds(Clock::time_point a) {
-  return std::chrono::duration<double>(Clock::now() - a).count();
-}
-
-mjtNum clock_us() {
-  return std::chrono::duration<double, std::micro>(Clock::now().time_since_epoch()).count();
-}
+using bench::Clock;
+using bench::clock_us;
+using bench::seconds;
 
 double resident_mb() {
   std::ifstream statm("/proc/self/statm");
@@ -143,60 +138,6 @@ EnvRun env_steps(const TrainConfig& config, bool rough, int count, int steps, in
   return run;
 }
 
-// What the solver's settings cost and change: the env's own states after 10 steps of random
-// actions, then raw mj_step (one thread) with each tolerance / iteration cap on a copy of the
-// model; the base positions after `steps` policy steps against those of the first setting.
-void solver_sweep(bool rough, int count, int steps) {
-  TrainConfig config;
-  config.task = rough ? "locomotion_rough" : "locomotion_flat";
-  config.env.num_threads = 1;
-  auto env =
-      rough ? make_locomotion_rough(config, {}, count) : make_locomotion_flat(config, {}, count);
-  env->reset(1);
-  Rng rng(2);
-  std::normal_distribution<float> normal(0.f, 0.5f);
-  std::vector<float> actions(static_cast<size_t>(count) * kNumJoints);
-  for (int s = 0; s < 10; ++s) {
-    for (auto& a : actions) a = normal(rng);
-    env->step(actions);
-  }
-  auto& pool = dynamic_cast<EnvPool&>(*env);
-  const mjModel* nominal = dynamic_cast<const LocomotionEnv&>(pool.env(0)).model();
-  std::vector<std::vector<mjtNum>> reference;
-  std::printf("\n== solver settings, %s, %d envs, %d policy steps ==\n", rough ? "rough" : "flat",
-              count, steps);
-  for (const auto& [tolerance, iterations] : std::vector<std::pair<double, int>>{
-           {1e-8, 20}, {1e-6, 20}, {1e-4, 20}, {1e-8, 5}, {1e-8, 3}}) {
-    MjModelPtr m(mj_copyModel(nullptr, nominal));
-    m->opt.tolerance = tolerance, m->opt.iterations = iterations;
-    std::vector<MjDataPtr> copies;
-    for (int i = 0; i < count; ++i) {
-      copies.emplace_back(mj_makeData(m.get()));
-      mj_copyData(copies.back().get(), m.get(),
-                  dynamic_cast<const LocomotionEnv&>(pool.env(i)).data());
-    }
-    const Raw raw =
-        raw_physics(m.get(), copies, 0, steps * config.locomotion.control.decimation, 1);
-    double solver_iterations = 0, moved = 0;
-    std::vector<std::vector<mjtNum>> bases;
-    for (int i = 0; i < count; ++i) {
-      const mjData* d = copies[i].get();
-      solver_iterations += d->solver_iter;
-      bases.push_back({d->qpos[0], d->qpos[1], d->qpos[2]});
-      if (!reference.empty()) {
-        moved += std::sqrt(std::pow(bases[i][0] - reference[i][0], 2) +
-                           std::pow(bases[i][1] - reference[i][1], 2) +
-                           std::pow(bases[i][2] - reference[i][2], 2));
-      }
-    }
-    if (reference.empty()) reference = bases;
-    std::printf(
-        "tolerance %.0e, iterations %2d: %6.0f mj_step/s, %.2f solver iterations per step "
-        "(last step), base %.4f m from the first setting's (mean)\n",
-        tolerance, iterations, raw.steps_per_s, solver_iterations / count, moved / count);
-  }
-}
-
 double inference_ms(const TrainConfig& config, int num_obs, int count) {
   ActorCritic policy(PolicyShape{num_obs, kNumJoints, num_obs - 1, config.critic.outputs()},
                      config.policy);
@@ -280,5 +221,4 @@ int main(int argc, char** argv) {
   for (const std::string v : {"flat", "rough", "hfield_flat"}) {
     if (variant == "all" || variant == v) dppo::report(v, count, steps);
   }
-  if (variant == "solver") dppo::solver_sweep(true, count, steps);
 }

@@ -18,16 +18,15 @@
 #include <string>
 #include <vector>
 
+#include "bench_clock.h"
 #include "dppo/tasks/locomotion/robot.h"
 
 namespace dppo {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-mjtNum clock_us() {
-  return std::chrono::duration<double, std::micro>(Clock::now().time_since_epoch()).count();
-}
+using bench::Clock;
+using bench::clock_us;
+using bench::seconds;
 
 // terrain.cc's stairs: ring k (k = 0 outermost) of width `width` at height k * step, up to the
 // platform; as boxes: box k covers rings >= k, from the ground to k * step.
@@ -77,7 +76,7 @@ Result run(const mjModel* m, const std::vector<std::array<double, 3>>& starts, i
       contacts += d->ncon;
     }
   }
-  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  const double wall = seconds(start);
   Result result;
   result.steps_per_s = steps * data.size() / wall;
   double step_us = 0, collision_us = 0;

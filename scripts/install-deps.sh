@@ -13,7 +13,10 @@ packages=(
   python3-protobuf python3-crc32c     # the tests read event files back independently
   chromium                            # the report page is checked in a headless browser
   clang-14 libclang-rt-14-dev         # libFuzzer with ASan / UBSan for the loaders (fuzz/)
-  python3-torch                       # the export tests load TorchScript in Python too
+  python3-torch                       # the export tests load TorchScript in Python too; the
+                                      # Python module exchanges tensors with it (same LibTorch)
+  pybind11-dev python3-dev            # the Python module `dppo` (python/)
+  python3-numpy python3-pytest        # its arrays and its tests
   python3-matplotlib                  # dppo report and experiments/ draw figures
   libgtest-dev libbenchmark-dev       # tests and benchmarks
   libglfw3-dev libegl-dev libgl-dev   # dppo play (window) and dppo record (no display)

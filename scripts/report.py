@@ -127,6 +127,8 @@ def main():
         ("step_up.png", "Step-up height sweep", lambda p: figures.step_up(tables, p)),
         ("step_approach.png", "The critic before the step",
          lambda p: figures.step_approach(tables, p)),
+        ("critic_probes.png", "The critic at the step against what followed",
+         lambda p: figures.critic_probes(tables, p)),
         ("course.png", "Obstacle course", lambda p: figures.course(tables, p)),
         ("calibration.png", "Calibration", lambda p: figures.calibration(tables, p)),
         ("value_distributions.png", "Value distributions",

@@ -281,6 +281,43 @@ def approach_panels(table, shown, values, cdfs):
         ax.grid(alpha=0.3)
 
 
+def critic_probes(tables, path):
+    """Calibration of the critic where the step-up trials read it (critic_probes): per run and
+    step height, the share of realised returns at or below each predicted quantile against its
+    level, one line per beta and probe."""
+    cells = [(t, r) for t in tables if t.kind == "stepup" for r in t.rows if r.get("critic_probes")]
+    keys = list(dict.fromkeys((t.name, r["step_height"]) for t, r in cells))
+    if not keys:
+        return None
+    fig, axes = grid(len(keys), 4.2, 3.6)
+    styles = {"0.5 m before": "-", "edge": "--", "engaged": ":", "1.0 m before": "-."}
+    for ax, (name, height) in zip(axes, keys):
+        for _, r in [(t, r) for t, r in cells if (t.name, r["step_height"]) == (name, height)]:
+            for p in r["critic_probes"]:
+                if p["name"] not in ("0.5 m before", "edge"):
+                    continue
+                ax.plot(p["levels"], p["observed"], color=beta_colour(r["beta"]),
+                        linestyle=styles[p["name"]], linewidth=1.2,
+                        label="beta %+g, %s (error %.2f, %d)" % (r["beta"], p["name"],
+                                                               p["calibration_error"],
+                                                               p["trials"]))
+        ax.plot([0, 1], [0, 1], color="black", linewidth=0.6)
+        ax.set_title("%s: %g cm step" % (name, 100 * height), fontsize=9)
+        ax.set_xlabel("predicted quantile level tau")
+        ax.set_ylabel("share of realised returns below")
+        ax.set_xlim(0, 1), ax.set_ylim(0, 1)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=5)
+    save(fig, axes, path, 0, 90)
+    return ("The critic against the returns the trials then realised (training's reward and "
+            "gamma; a trial that ends upright bootstraps from the critic's last quantiles): for "
+            "the critic read with the base 0.5 m before the step's edge (solid) and at the edge "
+            "(dashed), the share of realised returns at or below each predicted quantile. On the "
+            "diagonal the critic is calibrated; above it at small tau the returns have a low "
+            "mode (falls) the predicted distribution lacks. Red: risk-averse, blue: "
+            "risk-seeking; error: mean |share - tau|; the count is the trials with that reading.")
+
+
 COURSE_OUTCOMES = [  # stacked from the bottom: what the trial ended as
     ("success", "success", "tab:green"), ("refusal", "refusal", "tab:gray"),
     ("tried", "failure, standing", "tab:orange"), ("fell", "fell", "tab:red"),

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -256,6 +257,29 @@ TEST(Trials, ApproachValuesAverageQuantilesLevelByLevelAndSplitByFalls) {
   EXPECT_DOUBLE_EQ(*a.mean_fell, 4.0);
   EXPECT_DOUBLE_EQ(*a.mean_kept, 3.25);
   EXPECT_FALSE(tally({records[0]}).approach.mean_fell.has_value());
+}
+
+TEST(Trials, ProbesReadTheCriticWhereTheBasePassesAndWhatFollowedIsRealised) {
+  TrialSetup setup{.checkpoint = flat_checkpoint(),
+                   .scene = "step:0.41",
+                   .offsets = spread_starts(3, 1.0, 1.0, 5),
+                   .duration = 0.2,
+                   .probes = {{"behind", -2.0}, {"beyond", 100.0}}};
+  const auto records = run_trials(setup, [](const RobotView&, TrialRecord&) {});
+  for (const auto& r : records) {
+    ASSERT_EQ(r.probes.readings().size(), 1u);  // never passed "beyond"
+    const auto& reading = r.probes.readings()[0];
+    EXPECT_EQ(reading.name, "behind");
+    EXPECT_EQ(reading.step, 1);  // read after the first step, its reward before the reading
+    ASSERT_GT(reading.quantiles.size(), 1u);
+    // upright at the end: one realised return per quantile of the last state
+    ASSERT_EQ(reading.realised.size(), reading.quantiles.size());
+    for (double g : reading.realised) EXPECT_TRUE(std::isfinite(g));
+  }
+  const auto probes = tally(records).probes;
+  ASSERT_EQ(probes.size(), 1u);
+  EXPECT_EQ(probes[0].trials, 3);
+  EXPECT_EQ(probes[0].observed.size(), probes[0].levels.size());
 }
 
 TEST(Trials, TheCriticIsReadOnceWhenTheBasePassesTheApproachLine) {

@@ -39,6 +39,11 @@ void EnvPool::reset(uint64_t seed) {
   }
 }
 
+void EnvPool::fix_beta(int i, std::optional<double> beta) {
+  if (!envs_.at(i)->fix_beta(beta)) throw std::invalid_argument("this task has no beta");
+  envs_[i]->observe(&obs_[static_cast<size_t>(i) * spec_.num_obs]);
+}
+
 void EnvPool::step(std::span<const float> actions) {
   if (actions.size() != static_cast<size_t>(num_envs()) * spec_.num_actions) {
     throw std::invalid_argument("EnvPool::step: expected num_envs x num_actions actions");

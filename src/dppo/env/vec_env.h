@@ -4,7 +4,9 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <random>
 #include <span>
 #include <string>
@@ -32,6 +34,9 @@ struct EnvSpec {
   // the episode metric evaluations report as the return ("" = the sum of the training reward)
   std::string return_metric;
   std::vector<ReportColumn> report_columns;
+  // the task clips actions to [-action_bound, action_bound]; observations lie within +-obs_bound
+  double action_bound = std::numeric_limits<double>::infinity();
+  double obs_bound = std::numeric_limits<double>::infinity();
 };
 
 // One finished episode.
@@ -88,6 +93,9 @@ class Env {
   // Values of EnvSpec::episode_metrics for the episode that just ended.
   virtual void episode_metrics(double* out) const {}
   virtual void set_trained_steps(int64_t steps) {}
+  // Holds beta at `beta` from now on (nullopt: drawn again with each command, as in training);
+  // false where the task has no beta.
+  virtual bool fix_beta(std::optional<double> beta) { return false; }
   // A fixed number of values per env (0 = none).
   virtual std::vector<int64_t> curriculum_state() const { return {}; }
   virtual void restore_curriculum_state(std::span<const int64_t> state) {}
@@ -114,6 +122,9 @@ class EnvPool final : public VecEnv {
   }
   std::vector<int64_t> curriculum_state() const override;
   void restore_curriculum_state(std::span<const int64_t> state) override;
+  // Env i's beta from its next step on (Env::fix_beta); throws std::invalid_argument where the
+  // task has no beta.
+  void fix_beta(int i, std::optional<double> beta);
   // The instance behind env i (viewers, profiling).
   const Env& env(int i) const { return *envs_[i]; }
 

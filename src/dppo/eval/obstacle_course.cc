@@ -60,15 +60,18 @@ CourseRow run_route(const CourseOptions& options, const CourseRoute& route, doub
   auto offsets = spread_starts(options.trials, 0.5, across, options.seed);
   for (auto& o : offsets) o.x += route.start_x - CourseLayout::kStartX;
   const double length = route.goal_x - route.start_x + 0.5;
-  const TrialSetup setup{.checkpoint = options.checkpoint,
-                         .scene = "course",
-                         .offsets = offsets,
-                         .speed = options.speed,
-                         .beta = beta,
-                         .duration = 2 * length / std::abs(options.speed) + 3.0,
-                         .seed = options.seed,
-                         .approach_x = route.edge_x - kApproachDistance - CourseLayout::kStartX,
-                         .world_overrides = options.world_overrides};
+  const double edge = route.edge_x - CourseLayout::kStartX;  // past the scene's start
+  const TrialSetup setup{
+      .checkpoint = options.checkpoint,
+      .scene = "course",
+      .offsets = offsets,
+      .speed = options.speed,
+      .beta = beta,
+      .duration = 2 * length / std::abs(options.speed) + 3.0,
+      .seed = options.seed,
+      .approach_x = edge - kApproachDistance,
+      .probes = {{"1.0 m before", edge - 1.0}, {"0.5 m before", edge - 0.5}, {"edge", edge}},
+      .world_overrides = options.world_overrides};
   const auto records = run_trials(setup, [&](const RobotView& robot, TrialRecord& record) {
     judge_course_trial(route, robot, record);
   });

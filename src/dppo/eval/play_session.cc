@@ -19,6 +19,7 @@ struct PlaySession::Impl {
   std::vector<SpawnPose> starts;
   std::vector<std::unique_ptr<LocomotionEnv>> envs;
   std::vector<int> falls, fallen_steps;  // fallen_steps > 0: lying since that many steps
+  std::vector<double> rewards;           // of the last step
   int hold_steps = 100;
   double time = 0;
   Rng rng{1};
@@ -79,10 +80,12 @@ PlaySession::PlaySession(const SessionOptions& options) : impl_(std::make_unique
   }
   s.falls.assign(s.starts.size(), 0);
   s.fallen_steps.assign(s.starts.size(), 0);
+  s.rewards.assign(s.starts.size(), 0.0);
   s.hold_steps = std::max(1, static_cast<int>(options.fallen_hold / world->policy_dt));
   s.rng = Rng(options.seed);
   s.info = {options.checkpoint,       config.task,        algorithm_name(config),
-            s.loaded.state.iteration, config.risk.metric, config.risk.range()};
+            s.loaded.state.iteration, config.risk.metric, config.risk.range(),
+            config.ppo.gamma};
   s.loaded.policy->eval();
   reset();
 }
@@ -98,6 +101,7 @@ mjData* PlaySession::data(int robot) { return impl_->envs.at(robot)->data(); }
 double PlaySession::time() const { return impl_->time; }
 int PlaySession::falls(int robot) const { return impl_->falls.at(robot); }
 bool PlaySession::fallen(int robot) const { return impl_->fallen_steps.at(robot) > 0; }
+double PlaySession::reward(int robot) const { return impl_->rewards.at(robot); }
 double PlaySession::policy_dt() const {
   const auto& control = impl_->loaded.config.locomotion.control;
   return control.sim_dt * control.decimation;
@@ -126,6 +130,7 @@ void PlaySession::step(const TeleopState& state) {
   for (int r = 0; r < n; ++r) {
     auto& env = *s.envs[r];
     const auto result = env.step(actions[r].data_ptr<float>(), s.rng);
+    s.rewards[r] = result.reward;
     int& lying = s.fallen_steps[r];
     if (lying > 0 && ++lying > s.hold_steps) {
       lying = 0;

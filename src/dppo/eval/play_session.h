@@ -18,6 +18,7 @@ struct PolicyInfo {
   int64_t iteration = 0;
   RiskMetric metric = RiskMetric::kNeutral;
   BetaRange beta{0, 0};  // the range the policy was trained on
+  double gamma = 0.99;   // the discount it was trained with
 };
 
 // The critic's value distribution for a robot's current state.
@@ -56,6 +57,7 @@ class PlaySession {
   double time() const;      // simulated seconds since the last reset
   int falls(int robot) const;
   bool fallen(int robot) const;
+  double reward(int robot) const;  // the training reward of the robot's last step
 
   void reset();  // every robot back to its start, fall counts kept
   // One policy step (50 Hz by default) of every robot under state's command and betas.

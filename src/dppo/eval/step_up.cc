@@ -22,6 +22,8 @@ StepUpRow run_height(const StepUpOptions& options, double height, double beta) {
                    .duration = options.duration,
                    .seed = options.seed,
                    .approach_x = 1.0 - kApproachDistance,
+                   // the edge is 1 m past the start, trials start 1-2 m before it
+                   .probes = {{"1.0 m before", 0.0}, {"0.5 m before", 0.5}, {"edge", 1.0}},
                    .world_overrides = options.world_overrides};
   const auto records = run_trials(setup, [&](const RobotView& robot, TrialRecord& record) {
     const mjModel* m = robot.model;

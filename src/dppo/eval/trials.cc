@@ -34,6 +34,16 @@ ApproachValues approach_values(const std::vector<TrialRecord>& records) {
   return a;
 }
 
+// The critic at each probe line the robot's base has just passed.
+void read_probes(const PlaySession& session, const TrialSetup& setup, int r, TrialRecord& record) {
+  const double x = session.data(r)->qpos[0] - session.scene().start.x;
+  for (const auto& [name, line] : setup.probes) {
+    if (x > line && !record.probes.read(name)) {
+      record.probes.add_reading(name, session.value_distribution(r, setup.beta).quantiles);
+    }
+  }
+}
+
 }  // namespace
 
 TrialOutcomes tally(const std::vector<TrialRecord>& records) {
@@ -56,6 +66,9 @@ TrialOutcomes tally(const std::vector<TrialRecord>& records) {
   }
   if (successes > 0) o.mean_success_time /= successes;
   o.approach = approach_values(records);
+  std::vector<const ProbeTrace*> traces;
+  for (const auto& r : records) traces.push_back(&r.probes);
+  o.probes = calibrate_probes(traces);
   return o;
 }
 
@@ -77,10 +90,15 @@ std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher&
   state.vx = setup.speed;
   state.betas.assign(robots, setup.beta);
   std::vector<TrialRecord> records(robots);
+  std::vector<uint8_t> ended(robots, 0);  // fell at any time: the return ends there
   while (session.time() < setup.duration) {
     session.step(state);
     for (int r = 0; r < robots; ++r) {
       TrialRecord& record = records[r];
+      if (ended[r]) continue;
+      record.probes.add_reward(session.reward(r));
+      ended[r] = session.fallen(r);
+      if (!ended[r]) read_probes(session, setup, r, record);
       if (record.succeeded) continue;  // judged
       record.fell |= session.fallen(r);
       if (record.fell) continue;
@@ -88,9 +106,18 @@ std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher&
       if (approaching && session.data(r)->qpos[0] > session.scene().start.x + *setup.approach_x) {
         record.approach = session.value_distribution(r, setup.beta);
       }
+      const bool tried = record.tried;
       watch({session.model(), session.data(r), feet, session.scene().start}, record);
+      if (record.tried && !tried && !setup.probes.empty()) {
+        record.probes.add_reading("engaged", session.value_distribution(r, setup.beta).quantiles);
+      }
       if (record.succeeded) record.success_time = session.time();
     }
+  }
+  for (int r = 0; r < robots; ++r) {
+    records[r].probes.finish(
+        session.info().gamma,
+        ended[r] ? std::vector<double>{} : session.value_distribution(r, setup.beta).quantiles);
   }
   return records;
 }
@@ -123,6 +150,7 @@ void add_outcome_json(const TrialOutcomes& o, Json& row) {
   row["success"] = o.success;
   row["fell"] = o.fell;
   row["mean_success_time_s"] = o.mean_success_time;
+  if (!o.probes.empty()) row["critic_probes"] = probe_json(o.probes);
   const ApproachValues& a = o.approach;
   if (a.trials == 0) return;
   Json approach = {{"trials", a.trials},

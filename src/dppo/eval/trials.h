@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "dppo/eval/critic_probes.h"
 #include "dppo/eval/play_session.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
 #include "dppo/util/json.h"
@@ -25,6 +26,7 @@ struct TrialRecord {
   // the critic's distribution when the base first passed TrialSetup::approach_x (empty quantiles:
   // it never did): what the policy expected of the obstacle before engaging it
   ValueDistribution approach;
+  ProbeTrace probes;  // the critic at TrialSetup::probes and when engaged, and what followed
 };
 
 // The critic's view of the obstacle over the trials that passed the approach line: the quantiles
@@ -43,6 +45,7 @@ struct TrialOutcomes {
   double fell = 0;                               // share that fell (part of the failures)
   double mean_success_time = 0;                  // s, over the successes (0 if none)
   ApproachValues approach;
+  std::vector<ProbeCalibration> probes;
 };
 
 TrialOutcomes tally(const std::vector<TrialRecord>& records);
@@ -55,7 +58,10 @@ struct TrialSetup {
   double beta = 0;
   double duration = 6.0;  // s
   uint64_t seed = 1;
-  std::optional<double> approach_x;          // m past the scene's start: where to read the critic
+  std::optional<double> approach_x;  // m past the scene's start: where to read the critic
+  // named lines (m past the scene's start) where the critic is read as the base passes them; a
+  // reading named "engaged" is taken when the watcher first sets `tried`
+  std::vector<std::pair<std::string, double>> probes;
   std::vector<std::string> world_overrides;  // SessionOptions::world_overrides
 };
 

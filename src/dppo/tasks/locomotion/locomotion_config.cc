@@ -21,6 +21,7 @@ std::vector<Field> locomotion_fields(LocomotionConfig& c) {
   auto& t = c.terrain;
   auto& ctl = c.control;
   auto& cmd = c.commands;
+  auto& ph = c.physics;
   auto& r = c.rewards;
   auto& s = c.rewards.scales;
   auto& n = c.noise;
@@ -70,6 +71,29 @@ std::vector<Field> locomotion_fields(LocomotionConfig& c) {
        {"pd", "network"}},
       {"locomotion.control.actuator_network", &ctl.actuator_network,
        "TorchScript file of the network actuator: [12, 6] (3 errors, 3 velocities) -> 12 torques"},
+      {"locomotion.physics.cone",
+       &ph.cone,
+       "MuJoCo friction cones",
+       -kInf,
+       kInf,
+       {"elliptic", "pyramidal"}},
+      {"locomotion.physics.solver",
+       &ph.solver,
+       "MuJoCo constraint solver",
+       -kInf,
+       kInf,
+       {"newton", "cg", "pgs"}},
+      {"locomotion.physics.iterations", &ph.iterations, "solver iterations per physics step", 1,
+       1000},
+      {"locomotion.physics.tolerance", &ph.tolerance, "solver tolerance", 0, 1},
+      {"locomotion.physics.impratio", &ph.impratio, "frictional / normal constraint impedance",
+       1e-3, 1e6},
+      {"locomotion.physics.friction",
+       &ph.friction,
+       "contacts with friction: all | feet (thigh, shank and base contacts frictionless)",
+       -kInf,
+       kInf,
+       {"all", "feet"}},
       {"locomotion.commands.resampling_time", &cmd.resampling_time, "s between new commands", 0.02,
        1e6},
       {"locomotion.commands.lin_vel_x", &cmd.lin_vel_x, "m/s, [min, max] forward command", -10, 10},

@@ -51,6 +51,20 @@ struct ControlConfig {
   std::string actuator_network;  // file of the network actuator
 };
 
+// MuJoCo's solver and contact settings, applied to the model file's. Defaults: the model file's
+// (elliptic cones, Newton, 20 iterations, tolerance 1e-8, impratio 100, friction at every contact).
+// MuJoCo Playground's Go1: pyramidal cones, 1 iteration, friction at the feet only (FACTS.md).
+struct PhysicsConfig {
+  std::string cone = "elliptic";  // elliptic | pyramidal friction cones
+  std::string solver = "newton";  // newton | cg | pgs
+  int iterations = 20;            // solver iterations per physics step (at most)
+  double tolerance = 1e-8;        // solver stops below this improvement
+  double impratio = 100;          // frictional to normal constraint impedance
+  // all: every robot-terrain contact has friction (condim 3); feet: thigh, shank and base
+  // contacts are frictionless (condim 1), feet keep condim 3
+  std::string friction = "all";
+};
+
 struct CommandsConfig {
   double resampling_time = 10.0;                                        // s
   std::vector<double> lin_vel_x = {-1.0, 1.0};                          // m/s
@@ -127,6 +141,7 @@ struct DomainRandConfig {
 struct LocomotionConfig {
   TerrainConfig terrain;
   ControlConfig control;
+  PhysicsConfig physics;
   CommandsConfig commands;
   RewardsConfig rewards;
   NoiseConfig noise;

@@ -116,8 +116,18 @@ void LocomotionEnv::spawn(Rng& rng) {
 }
 
 void LocomotionEnv::resample_command(Rng& rng) {
-  command_.resample(config_.commands, world_->beta_range, world_->options.beta,
-                    world_->options.evaluation, rng);
+  command_.resample(config_.commands, world_->beta_range,
+                    fixed_beta_ ? fixed_beta_ : world_->options.beta, world_->options.evaluation,
+                    rng);
+}
+
+bool LocomotionEnv::fix_beta(std::optional<double> beta) {
+  fixed_beta_ = beta;
+  if (beta) {
+    command_.beta = *beta;
+    if (!obs_.empty()) obs_.back() = static_cast<float>(*beta);  // the beta column is last
+  }
+  return true;
 }
 
 void LocomotionEnv::update_curriculum(Rng& rng) {

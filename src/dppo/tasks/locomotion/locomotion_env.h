@@ -71,6 +71,7 @@ class LocomotionEnv final : public Env {
   void observe(float* obs) const override;
   void episode_metrics(double* out) const override;
   void set_trained_steps(int64_t steps) override { lifetime_steps_ = steps; }
+  bool fix_beta(std::optional<double> beta) override;
   std::vector<int64_t> curriculum_state() const override { return {level_}; }
   void restore_curriculum_state(std::span<const int64_t> state) override;
 
@@ -112,6 +113,7 @@ class LocomotionEnv final : public Env {
   int level_ = 0, column_ = 0;
   std::array<double, 3> origin_{};
   std::optional<SpawnPose> spawn_pose_;
+  std::optional<double> fixed_beta_;  // fix_beta's, else the world's (options.beta)
   int steps_ = 0;
   int64_t lifetime_steps_ = 0;  // drives the penalty curriculum
   bool started_ = false;

@@ -30,6 +30,7 @@ std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& 
   world->models.push_back(
       build_scene(world->field() ? &*world->terrain : nullptr, config.locomotion.control));
   world->index = index_robot(world->models[0].get());
+  apply_physics(world->models[0].get(), world->index, config.locomotion.physics);
   // evaluation is deterministic unless eval_randomize keeps training's randomisation
   world->randomize = !options.evaluation || config.locomotion.eval_randomize;
   if (world->randomize) {
@@ -54,6 +55,7 @@ EnvSpec locomotion_spec(const LocomotionWorld& world) {
   spec.return_metric = "original_return";  // PPO1 / PPO2 are scored on the original reward
   for (const auto& term : world.terms) spec.episode_metrics.push_back("reward/" + term.name);
   spec.report_columns = {{"lin_vel_error", "lin_vel_error"}};  // falls: early terminations
+  spec.action_bound = spec.obs_bound = 100.0;                  // legged_gym's clips
   return spec;
 }
 

@@ -99,4 +99,23 @@ RobotIndex index_robot(const mjModel* m) {
   return index;
 }
 
+void apply_physics(mjModel* m, const RobotIndex& index, const PhysicsConfig& physics) {
+  m->opt.cone = physics.cone == "pyramidal" ? mjCONE_PYRAMIDAL : mjCONE_ELLIPTIC;
+  m->opt.solver = physics.solver == "pgs"  ? mjSOL_PGS
+                  : physics.solver == "cg" ? mjSOL_CG
+                                           : mjSOL_NEWTON;
+  m->opt.iterations = physics.iterations;
+  m->opt.tolerance = physics.tolerance;
+  m->opt.impratio = physics.impratio;
+  // constraint rows: a pyramidal cone has 2 (condim - 1) per contact where the elliptic has
+  // condim, so the same contacts need more room (MuJoCo sizes mjData from njmax)
+  if (m->opt.cone == mjCONE_PYRAMIDAL) m->njmax = std::max(m->njmax, 4 * m->nconmax + 24);
+  if (physics.friction == "feet") {
+    // a pair's condim is the larger of its geoms': condim 1 everywhere but the feet
+    for (int g = 0; g < m->ngeom; ++g) {
+      m->geom_condim[g] = index.kind[g] == GeomKind::kFoot ? 3 : 1;
+    }
+  }
+}
+
 }  // namespace dppo

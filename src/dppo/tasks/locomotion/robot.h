@@ -35,4 +35,7 @@ struct RobotIndex {
 };
 RobotIndex index_robot(const mjModel* model);
 
+// Sets MuJoCo's solver and contact options of `model` (built by build_scene) to `physics`.
+void apply_physics(mjModel* model, const RobotIndex& index, const PhysicsConfig& physics);
+
 }  // namespace dppo

@@ -11,11 +11,13 @@ double wrap(double angle) { return std::remainder(angle, 2.0 * std::numbers::pi)
 }  // namespace
 
 EnvSpec PendulumEnv::spec() {
-  return {.num_obs = 3,
-          .num_actions = 1,
-          .beta_column = -1,
-          .episode_metrics = {"upright_share"},
-          .report_columns = {{"upright_share", "upright"}}};
+  EnvSpec spec{.num_obs = 3,
+               .num_actions = 1,
+               .beta_column = -1,
+               .episode_metrics = {"upright_share"},
+               .report_columns = {{"upright_share", "upright"}}};
+  spec.action_bound = 1.0;  // the torque is clipped to [-1, 1] of its maximum
+  return spec;
 }
 
 void PendulumEnv::reset(Rng& rng) {

@@ -6,18 +6,21 @@
 namespace dppo {
 
 EnvSpec RiskyBridgeEnv::spec() {
-  return {.num_obs = 3,
-          .num_actions = 2,
-          .beta_column = 2,
-          .episode_metrics = {"took_bridge", "touched_edge", "fell", "reached_goal"},
-          .fall_metric = "fell",
-          .report_columns = {{"took_bridge", "bridge_rate"}, {"touched_edge", "edge_rate"}}};
+  EnvSpec spec{.num_obs = 3,
+               .num_actions = 2,
+               .beta_column = 2,
+               .episode_metrics = {"took_bridge", "touched_edge", "fell", "reached_goal"},
+               .fall_metric = "fell",
+               .report_columns = {{"took_bridge", "bridge_rate"}, {"touched_edge", "edge_rate"}}};
+  spec.action_bound = 1.0;  // each component is clipped to [-1, 1] of the largest step
+  return spec;
 }
 
 RiskyBridgeEnv::RiskyBridgeEnv(const RiskyBridgeConfig& config, BetaRange beta_range,
                                const TaskOptions& options)
     : config_(config),
       beta_range_(beta_range),
+      options_beta_(options.beta),
       fixed_beta_(options.beta),
       evaluation_(options.evaluation) {}
 
@@ -31,6 +34,12 @@ void RiskyBridgeEnv::reset(Rng& rng) {
                       : beta_range_.min + (beta_range_.max - beta_range_.min) * unit(rng);
   steps_ = 0;
   took_bridge_ = touched_edge_ = pushed_ = fell_ = reached_ = false;
+}
+
+bool RiskyBridgeEnv::fix_beta(std::optional<double> beta) {
+  fixed_beta_ = beta ? beta : options_beta_;
+  if (beta) beta_ = *beta;
+  return true;
 }
 
 bool RiskyBridgeEnv::beside_pit() const {

@@ -29,6 +29,7 @@ class RiskyBridgeEnv final : public Env {
   StepResult step(const float* action, Rng& rng) override;
   void observe(float* obs) const override;
   void episode_metrics(double* out) const override;
+  bool fix_beta(std::optional<double> beta) override;
 
   bool beside_pit() const;
   bool on_bridge() const;
@@ -38,7 +39,7 @@ class RiskyBridgeEnv final : public Env {
 
   RiskyBridgeConfig config_;
   BetaRange beta_range_;
-  std::optional<double> fixed_beta_;
+  std::optional<double> options_beta_, fixed_beta_;  // the task's, fix_beta's or the task's
   bool evaluation_;
   double x_ = 0, y_ = 0, beta_ = 0;
   int steps_ = 0;

@@ -1,0 +1,74 @@
+// locomotion.physics: the keys reach every model of the batch (the nominal one and the
+// randomised copies), the defaults are the model file's, and a pyramidal batch steps without
+// running out of constraint rows.
+#include <gtest/gtest.h>
+
+#include "dppo/config/config_file.h"
+#include "dppo/tasks/locomotion/locomotion_env.h"
+
+namespace dppo {
+namespace {
+
+TrainConfig rough(const std::vector<std::string>& overrides) {
+  TrainConfig c;
+  c.task = "locomotion_rough";
+  c.locomotion.terrain.rows = 2, c.locomotion.terrain.cols = 4;
+  for (const auto& o : overrides) apply_override(c, o);
+  validate(c);
+  return c;
+}
+
+TEST(LocomotionPhysics, DefaultsAreTheModelFiles) {
+  const auto world = make_locomotion_world(rough({}), {}, true);
+  const mjModel* m = world->models[0].get();
+  EXPECT_EQ(m->opt.cone, mjCONE_ELLIPTIC);
+  EXPECT_EQ(m->opt.solver, mjSOL_NEWTON);
+  EXPECT_EQ(m->opt.iterations, 20);
+  EXPECT_EQ(m->opt.tolerance, 1e-8);
+  EXPECT_EQ(m->opt.impratio, 100);
+  EXPECT_EQ(m->njmax, 150);
+  for (int g = 0; g < m->ngeom; ++g) EXPECT_EQ(m->geom_condim[g], 3) << g;
+}
+
+TEST(LocomotionPhysics, KeysReachEveryModelOfTheBatch) {
+  const auto world = make_locomotion_world(
+      rough({"locomotion.physics.cone=\"pyramidal\"", "locomotion.physics.solver=\"pgs\"",
+             "locomotion.physics.iterations=7", "locomotion.physics.tolerance=1e-6",
+             "locomotion.physics.impratio=3", "locomotion.physics.friction=\"feet\""}),
+      {}, true);
+  ASSERT_GT(world->models.size(), 1u);  // randomised copies of the nominal model
+  for (const auto& model : world->models) {
+    const mjModel* m = model.get();
+    EXPECT_EQ(m->opt.cone, mjCONE_PYRAMIDAL);
+    EXPECT_EQ(m->opt.solver, mjSOL_PGS);
+    EXPECT_EQ(m->opt.iterations, 7);
+    EXPECT_EQ(m->opt.tolerance, 1e-6);
+    EXPECT_EQ(m->opt.impratio, 3);
+    EXPECT_GE(m->njmax, 4 * m->nconmax + 24);  // 4 rows per pyramidal contact of condim 3
+    for (int g = 0; g < m->ngeom; ++g) {
+      EXPECT_EQ(m->geom_condim[g], world->index.kind[g] == GeomKind::kFoot ? 3 : 1) << g;
+    }
+  }
+}
+
+TEST(LocomotionPhysics, APyramidalBatchStepsWithoutDroppingContacts) {
+  auto env = make_locomotion_rough(rough({"locomotion.physics.cone=\"pyramidal\""}), {}, 32);
+  env->reset(1);
+  Rng rng(3);
+  std::normal_distribution<float> normal(0.f, 1.f);
+  std::vector<float> actions(32 * kNumJoints);
+  std::vector<double> overflow;
+  for (int s = 0; s < 150; ++s) {
+    for (auto& a : actions) a = normal(rng);
+    env->step(actions);
+    for (float o : env->obs()) ASSERT_TRUE(std::isfinite(o));
+    const auto& names = env->spec().episode_metrics;
+    const size_t column = std::find(names.begin(), names.end(), "contact_overflow") - names.begin();
+    for (const auto& e : env->take_finished_episodes()) overflow.push_back(e.metrics[column]);
+  }
+  ASSERT_FALSE(overflow.empty());  // random actions make robots fall within 3 s
+  for (double o : overflow) EXPECT_EQ(o, 0);
+}
+
+}  // namespace
+}  // namespace dppo
