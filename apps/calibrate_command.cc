@@ -48,6 +48,9 @@ void add_calibrate_command(CLI::App& app) {
                    "steps of the first episode at which to keep the critic's distribution")
       ->delimiter(',');
   command->add_option("--out", args->out, "write rows and distributions as JSON to this file");
+  command->add_flag("--stochastic", args->options.stochastic,
+                    "draw the actions as in training (the policy the critic was trained to "
+                    "predict) instead of taking the mean (the default)");
   command->add_option("--threads", args->threads, "threads for env stepping and LibTorch");
   command->add_option("--set", args->overrides, "override a key of the run's config")->take_all();
   command->callback([args] { run_command([&] { return run_calibrate(*args); }); });

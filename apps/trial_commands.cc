@@ -27,6 +27,8 @@ void add_trial_options(CLI::App& command, Options& options, std::string& out) {
       ->capture_default_str();
   command.add_option("--seed", options.seed, "seed of the start positions");
   command.add_option("--out", out, "also write the table as JSON to this file");
+  command.add_flag("--stochastic", options.stochastic,
+                   "draw the actions as in training instead of taking the mean (the default)");
   add_world_overrides(command, options.world_overrides);
 }
 

@@ -13,6 +13,8 @@
 #                   noise, pushes or randomisation; the command 1 m/s forward)
 #   calibrate_TYPE_randomized.json   the same in training's world (locomotion.eval_randomize:
 #                   its randomisation, noise and pushes)
+#   *_sampled.json  the same with the actions drawn as in training (--stochastic): the policy
+#                   the critic was trained to predict, where the others run its mean action
 # Files already there are kept (delete one to redo it). THREADS (default 1), DPPO (build/dppo).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,14 +35,19 @@ keep() {  # keep FILE COMMAND...: run COMMAND --out FILE.tmp unless FILE exists,
   echo "wrote $file"
 }
 
-keep "$out/step_up.json" $dppo stepup --checkpoint "$checkpoint" --heights 0.10,0.27,0.41 \
-  "$betas" --trials 40 --speed 1.2
-keep "$out/course.json" $dppo course --checkpoint "$checkpoint" "$betas" --trials 40
-for type in pit stairs_down; do
-  keep "$out/calibrate_$type.json" $dppo calibrate --checkpoint "$checkpoint" "$betas" \
-    --episodes 100 --threads "$threads" --set "locomotion.terrain.type=\"$type\""
-  keep "$out/calibrate_${type}_randomized.json" $dppo calibrate --checkpoint "$checkpoint" \
-    "$betas" --episodes 100 --threads "$threads" --set "locomotion.terrain.type=\"$type\"" \
-    --set locomotion.eval_randomize=true
+for actions in mean sampled; do
+  suffix="" flag=()
+  [ $actions = sampled ] && suffix=_sampled flag=(--stochastic)
+  keep "$out/step_up$suffix.json" $dppo stepup --checkpoint "$checkpoint" \
+    --heights 0.10,0.27,0.41 "$betas" --trials 40 --speed 1.2 "${flag[@]}"
+  keep "$out/course$suffix.json" $dppo course --checkpoint "$checkpoint" "$betas" --trials 40 \
+    "${flag[@]}"
+  for type in pit stairs_down; do
+    keep "$out/calibrate_$type$suffix.json" $dppo calibrate --checkpoint "$checkpoint" "$betas" \
+      --episodes 100 --threads "$threads" --set "locomotion.terrain.type=\"$type\"" "${flag[@]}"
+  done
+  keep "$out/calibrate_pit_randomized$suffix.json" $dppo calibrate --checkpoint "$checkpoint" \
+    "$betas" --episodes 100 --threads "$threads" --set 'locomotion.terrain.type="pit"' \
+    --set locomotion.eval_randomize=true "${flag[@]}"
 done
 echo "checkpoint: $checkpoint" > "$out/source.txt"

@@ -35,9 +35,17 @@ for folder in sorted(glob.glob(os.path.join(root, "*"))):
     print("\naverse premium (mean - Wang(+1.5) value, 0.6 m before the edge): " +
           ", ".join(f"{100 * h:.0f} cm {v:.3f}" for h, v in sorted(premium.items())))
     for terrain in ("pit", "stairs_down"):
-        cal = os.path.join(folder, f"calibrate_{terrain}.json")
-        if os.path.exists(cal):
-            c = json.load(open(cal))["rows"]
-            print(f"\n`dppo calibrate` on {terrain} tiles: " + ", ".join(
-                f"beta {x['beta']:+g} error {x['calibration_error']:.3f} ({x['states']} states)"
-                for x in c))
+        for world in ("", "_randomized"):
+            cal = os.path.join(folder, f"calibrate_{terrain}{world}.json")
+            if not os.path.exists(cal):
+                continue
+            rows = json.load(open(cal))["rows"]  # one per beta and quantile level
+            by_beta = {}
+            for x in rows:
+                by_beta.setdefault(x["beta"], []).append(x)
+            print(f"\n`dppo calibrate` on {terrain} tiles, "
+                  f"{'training' if world else 'evaluation'} world: " + "; ".join(
+                      f"beta {b:+g}: error {xs[0]['calibration_error']:.3f}, share below "
+                      f"q5% {min(xs, key=lambda x: abs(x['tau'] - 0.05))['observed']:.2f}, "
+                      f"below the median {min(xs, key=lambda x: abs(x['tau'] - 0.5))['observed']:.2f}"
+                      f" ({xs[0]['samples']} states)" for b, xs in sorted(by_beta.items())))

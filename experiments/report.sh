@@ -12,6 +12,8 @@
 #                                 results/algorithm_comparison/flat/{table.md,curves.png} (the evaluations)
 #   results/report/comparison_rough/ the same on rough terrain, with the risk sweeps of
 #                                 `algorithm_comparison.sh sweep rough` (experiment B)
+#   results/report/critic_calibration/  the critic at the step and on training's terrain against
+#                                 the returns realised (experiments/critic_calibration.sh)
 #   results/report/experiment_b/  experiment B's figure: the DPPO family at N = 200 quantiles
 #                                 and the PPO baselines (experiment_b_n100/: the family at N = 100)
 #   experiments/report.sh
@@ -42,6 +44,9 @@ report results/report/weak_robot_f80 \
   "dppo: the 80 N m robot fine-tuned with a reward of -5 for a fall (f80), three seeds" \
   results/locomotion_rough/weak_f80 results/locomotion_rough/weak_f80_seed2 \
   results/locomotion_rough/weak_f80_seed3
+report results/report/critic_calibration \
+  "dppo: the critic at the step against what followed (calibration where the refusal is tested)" \
+  results/critic_calibration
 report results/report/comparison_flat "dppo: experiment A on flat ground (one budget)" \
   results/algorithm_comparison/flat
 rough=results/algorithm_comparison/rough

@@ -87,10 +87,13 @@ CalibrationResult calibrate_at(LoadedPolicy& loaded, double beta, const Calibrat
   CalibrationResult result{beta, CalibrationCounts(loaded.policy->shape().critic_outputs), {}};
   std::vector<Trajectory> episodes(n);
   int remaining = n;
+  auto generator = at::make_generator<at::CPUGeneratorImpl>(o.seed);
   while (remaining > 0) {
     const auto obs = loaded.policy->normalize(view_rows(env->obs(), n, spec.num_obs));
     const auto quantiles = loaded.policy->critic_values(obs);
-    const auto actions = loaded.policy->deterministic_action(obs).contiguous();
+    const auto actions = (o.stochastic ? loaded.policy->sampled_action(obs, generator)
+                                       : loaded.policy->deterministic_action(obs))
+                             .contiguous();
     env->step({actions.data_ptr<float>(), static_cast<size_t>(actions.numel())});
     // the critic at the last states of timed-out episodes, only in steps that have one
     const auto timed_out = env->timed_out();

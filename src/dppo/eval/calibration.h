@@ -48,6 +48,8 @@ struct CalibrationOptions {
   int episodes = 100;         // one per env, like the risk sweep
   uint64_t seed = 1;
   std::vector<int> snapshot_steps = {0, 50, 150};  // of env 0's episode
+  // actions drawn as in training (the policy the critic estimates) instead of the mean
+  bool stochastic = false;
 };
 
 // Throws std::runtime_error if the policy's critic is not distributional.

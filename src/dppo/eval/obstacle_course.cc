@@ -71,7 +71,8 @@ CourseRow run_route(const CourseOptions& options, const CourseRoute& route, doub
       .seed = options.seed,
       .approach_x = edge - kApproachDistance,
       .probes = {{"1.0 m before", edge - 1.0}, {"0.5 m before", edge - 0.5}, {"edge", edge}},
-      .world_overrides = options.world_overrides};
+      .world_overrides = options.world_overrides,
+      .stochastic = options.stochastic};
   const auto records = run_trials(setup, [&](const RobotView& robot, TrialRecord& record) {
     judge_course_trial(route, robot, record);
   });

@@ -37,6 +37,7 @@ struct CourseOptions {
   double speed = 1.0;               // m/s forward command
   uint64_t seed = 1;
   std::vector<std::string> world_overrides;  // SessionOptions::world_overrides
+  bool stochastic = false;                   // SessionOptions::stochastic
 };
 
 struct CourseRow {

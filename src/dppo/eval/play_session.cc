@@ -20,6 +20,8 @@ struct PlaySession::Impl {
   std::vector<std::unique_ptr<LocomotionEnv>> envs;
   std::vector<int> falls, fallen_steps;  // fallen_steps > 0: lying since that many steps
   std::vector<double> rewards;           // of the last step
+  bool stochastic = false;
+  torch::Generator generator = at::make_generator<at::CPUGeneratorImpl>(1);
   int hold_steps = 100;
   double time = 0;
   Rng rng{1};
@@ -83,6 +85,8 @@ PlaySession::PlaySession(const SessionOptions& options) : impl_(std::make_unique
   s.rewards.assign(s.starts.size(), 0.0);
   s.hold_steps = std::max(1, static_cast<int>(options.fallen_hold / world->policy_dt));
   s.rng = Rng(options.seed);
+  s.stochastic = options.stochastic;
+  s.generator = at::make_generator<at::CPUGeneratorImpl>(options.seed);
   s.info = {options.checkpoint,       config.task,        algorithm_name(config),
             s.loaded.state.iteration, config.risk.metric, config.risk.range(),
             config.ppo.gamma};
@@ -125,8 +129,10 @@ void PlaySession::step(const TeleopState& state) {
     // the env writes the new command into its observation at this step's end (20 ms later)
     s.envs[r]->observe(obs[r].data_ptr<float>());
   }
-  const auto actions =
-      s.loaded.policy->deterministic_action(s.loaded.policy->normalize(obs)).contiguous();
+  const auto normalized = s.loaded.policy->normalize(obs);
+  const auto actions = (s.stochastic ? s.loaded.policy->sampled_action(normalized, s.generator)
+                                     : s.loaded.policy->deterministic_action(normalized))
+                           .contiguous();
   for (int r = 0; r < n; ++r) {
     auto& env = *s.envs[r];
     const auto result = env.step(actions[r].data_ptr<float>(), s.rng);

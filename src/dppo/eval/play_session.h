@@ -40,6 +40,8 @@ struct SessionOptions {
   // `key=value` overrides of the checkpoint's config for the simulated world (a weaker robot,
   // other terrain): the policy is the trained one, the world around it changes
   std::vector<std::string> world_overrides;
+  // actions drawn as in training instead of the mean (the default; what a deployed robot runs)
+  bool stochastic = false;
 };
 
 class PlaySession {

@@ -24,7 +24,8 @@ StepUpRow run_height(const StepUpOptions& options, double height, double beta) {
                    .approach_x = 1.0 - kApproachDistance,
                    // the edge is 1 m past the start, trials start 1-2 m before it
                    .probes = {{"1.0 m before", 0.0}, {"0.5 m before", 0.5}, {"edge", 1.0}},
-                   .world_overrides = options.world_overrides};
+                   .world_overrides = options.world_overrides,
+                   .stochastic = options.stochastic};
   const auto records = run_trials(setup, [&](const RobotView& robot, TrialRecord& record) {
     const mjModel* m = robot.model;
     const double edge_x = robot.scene_start.x + 1.0;

@@ -20,6 +20,7 @@ struct StepUpOptions {
   double duration = 6.0;                       // s per trial
   uint64_t seed = 1;
   std::vector<std::string> world_overrides;  // SessionOptions::world_overrides
+  bool stochastic = false;                   // SessionOptions::stochastic
 };
 
 struct StepUpRow {

@@ -63,6 +63,7 @@ struct TrialSetup {
   // reading named "engaged" is taken when the watcher first sets `tried`
   std::vector<std::pair<std::string, double>> probes;
   std::vector<std::string> world_overrides;  // SessionOptions::world_overrides
+  bool stochastic = false;                   // SessionOptions::stochastic
 };
 
 // How far before an obstacle's edge trials read the critic (TrialSetup::approach_x): the front
