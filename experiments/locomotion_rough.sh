@@ -11,7 +11,7 @@
 #                                                             trials, 1.2 m/s), obstacle course
 #                                                             (40 trials) and calibration
 # METHOD: wang (default) | wang_alive2 | wang_qh | wang_srl | wang_1step | cvar | dppo | ppo | ppo1
-# | ppo2 | sac | dsac (configs/rough/, the table "The variants of the paper" in README). Results go to results/locomotion_rough/METHOD/; a run
+# | ppo2 | sac | dsac (configs/rough/, the table of docs/variants.md). Results go to results/locomotion_rough/METHOD/; a run
 # directory that is gone (a new machine) is restored from there first, so `train` always
 # continues the latest saved state. RUN_DIR defaults to runs/experiments/rough_METHOD.
 set -euo pipefail

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The figures of README: scripts/report.py over what results/ keeps, one report per experiment:
+# The figures of README and docs/: scripts/report.py over what results/ keeps, one report per experiment:
 #   results/report/risky_bridge/  the ten risky_bridge seeds, the baselines and the critic's calibration
 #   results/report/rough/         the rough-terrain quadruped runs, one group per method, and their
 #                                 tables once evaluated

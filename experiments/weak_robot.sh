@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The refusal on a weaker robot: the alive-x2 rough policy (results/locomotion_rough/wang_alive2,
 # iteration 1575) fine-tuned on a robot for which trying a tall step is dangerous, and measured on
-# the step-up test on that robot (README, "Why the averse robot does not refuse").
+# the step-up test on that robot (docs/experiments/refusal_study.md).
 #   experiments/weak_robot.sh train NAME   fine-tune (or continue) to ITERATIONS; kept in
 #                                          results/locomotion_rough/weak_NAME/ (latest checkpoint,
 #                                          config, every 10th metrics row)
