@@ -48,6 +48,7 @@ void add_calibrate_command(CLI::App& app) {
                    "steps of the first episode at which to keep the critic's distribution")
       ->delimiter(',');
   command->add_option("--out", args->out, "write rows and distributions as JSON to this file");
+  add_extrapolation_flag(*command, args->options.allow_extrapolation);
   command->add_flag("--stochastic", args->options.stochastic,
                     "draw the actions as in training (the policy the critic was trained to "
                     "predict) instead of taking the mean (the default)");

@@ -41,6 +41,9 @@ LoadedPolicy load_for_evaluation(const std::string& path, const std::vector<std:
 // in changes (e.g. --set locomotion.control.torque_limit=60), the policy does not.
 void add_world_overrides(CLI::App& command, std::vector<std::string>& overrides);
 
+// --allow-extrapolation: betas outside the range the policy was trained on are run, not refused.
+void add_extrapolation_flag(CLI::App& command, bool& allow);
+
 void add_train_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_config_command(CLI::App& app);

@@ -61,6 +61,11 @@ void add_world_overrides(CLI::App& command, std::vector<std::string>& overrides)
       ->take_all();
 }
 
+void add_extrapolation_flag(CLI::App& command, bool& allow) {
+  command.add_flag("--allow-extrapolation", allow,
+                   "run betas outside the range the policy was trained on (refused by default)");
+}
+
 LoadedPolicy load_for_evaluation(const std::string& path, const std::vector<std::string>& overrides,
                                  int threads) {
   auto loaded = load_policy(path);

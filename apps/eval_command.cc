@@ -21,6 +21,7 @@ struct EvalArgs {
   std::string out;
   int threads = 0;
   bool stochastic = false;
+  bool allow_extrapolation = false;
   std::vector<std::string> overrides;
 };
 
@@ -29,6 +30,9 @@ int run_eval(const EvalArgs& args) {
   auto loaded = load_for_evaluation(path, args.overrides, args.threads);
   const RiskMetric metric = loaded.config.risk.metric;
   const auto betas = args.betas.empty() ? default_sweep_betas(loaded.config) : args.betas;
+  for (double b : betas) {
+    check_policy_beta(metric, loaded.config.risk.range(), b, args.allow_extrapolation);
+  }
   std::cout << path.string() << ": " << algorithm_name(loaded.config) << " on "
             << loaded.config.task << ", iteration " << loaded.state.iteration << "; "
             << sign_convention(metric) << "\n";
@@ -59,6 +63,7 @@ void add_eval_command(CLI::App& app) {
   command->add_flag("--stochastic", args->stochastic,
                     "draw the actions as in training instead of taking the mean (the default, "
                     "and the paper's evaluation)");
+  add_extrapolation_flag(*command, args->allow_extrapolation);
   command
       ->add_option("--set", args->overrides,
                    "override a key of the run's config for evaluation, e.g. a task parameter")

@@ -29,6 +29,7 @@ void add_trial_options(CLI::App& command, Options& options, std::string& out) {
   command.add_option("--out", out, "also write the table as JSON to this file");
   command.add_flag("--stochastic", options.stochastic,
                    "draw the actions as in training instead of taking the mean (the default)");
+  add_extrapolation_flag(command, options.allow_extrapolation);
   add_world_overrides(command, options.world_overrides);
 }
 

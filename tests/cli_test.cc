@@ -7,6 +7,7 @@
 
 #include "cli_run.h"
 #include "dppo/runner/metrics_log.h"
+#include "test_policies.h"
 
 namespace {
 
@@ -299,6 +300,35 @@ TEST(Cli, BadInputGivesClearErrors) {
   r = run("train --set ppo.gamma=2 --out " + dir.string());
   EXPECT_NE(r.output.find("--set: key 'ppo.gamma': value 2 is out of range"), std::string::npos)
       << r.output;
+}
+
+// Betas that are not numbers, or outside the range the policy was trained on, are refused before
+// anything runs, by every command that runs a policy at a beta.
+TEST(Cli, BetasOutsideThePoliciesRangeAreRefused) {
+  const auto dir = fresh_dir("betas");
+  auto r = run("train " + kTiny + "--set runner.iterations=1 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string eval = "eval --run " + dir.string() + " --episodes 4 ";
+  for (const char* beta : {"nan", "inf", "-inf", "1e308"}) {
+    r = run(eval + "--betas=" + beta);
+    EXPECT_EQ(r.exit_code, 1) << beta;
+    EXPECT_EQ(r.output.find("mean_return"), std::string::npos) << r.output;  // no table
+  }
+  EXPECT_NE(run(eval + "--betas=nan").output.find("not a finite number"), std::string::npos);
+  r = run(eval + "--betas=3");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("beta 3: outside the range the policy was trained on [-1.5, 1.5]"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("risk-averse"), std::string::npos) << r.output;  // the sign convention
+  r = run(eval + "--betas=3 --allow-extrapolation");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  r = run("calibrate --run " + dir.string() + " --episodes 4 --betas=nan");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("not a finite number"), std::string::npos) << r.output;
+  r = run("stepup --checkpoint " + dppo::testing::flat_checkpoint().string() + " --betas=nan");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("not a finite number"), std::string::npos) << r.output;
 }
 
 TEST(Cli, HelpExplainsEveryCommand) {

@@ -131,6 +131,10 @@ std::vector<CalibrationResult> calibrate(LoadedPolicy& loaded, const Calibration
   }
   std::vector<double> betas = options.betas;
   if (betas.empty()) betas = default_sweep_betas(loaded.config);
+  for (double b : betas) {
+    check_policy_beta(loaded.config.risk.metric, loaded.config.risk.range(), b,
+                      options.allow_extrapolation);
+  }
   std::vector<CalibrationResult> results;
   for (double beta : betas) results.push_back(calibrate_at(loaded, beta, options));
   return results;

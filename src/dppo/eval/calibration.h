@@ -50,6 +50,7 @@ struct CalibrationOptions {
   std::vector<int> snapshot_steps = {0, 50, 150};  // of env 0's episode
   // actions drawn as in training (the policy the critic estimates) instead of the mean
   bool stochastic = false;
+  bool allow_extrapolation = false;  // betas beyond the trained range (check_policy_beta)
 };
 
 // Throws std::runtime_error if the policy's critic is not distributional.

@@ -88,7 +88,7 @@ std::vector<CourseRow> course_experiment(const CourseOptions& options) {
   if (routes.empty()) {
     for (const auto& route : course_routes()) routes.push_back(&route);
   }
-  const auto betas = trial_betas(options.checkpoint, options.betas);
+  const auto betas = trial_betas(options.checkpoint, options.betas, options.allow_extrapolation);
   std::vector<CourseRow> rows;
   for (const CourseRoute* route : routes) {
     for (double beta : betas) rows.push_back(run_route(options, *route, beta));

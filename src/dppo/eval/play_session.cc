@@ -171,15 +171,7 @@ TeleopState initial_state(const ViewOptions& options, const PolicyInfo& info) {
   state.overlay = options.overlay;
   state.betas = options.betas;
   if (state.betas.empty()) state.betas = {neutral_beta(info.metric)};
-  for (double b : state.betas) {
-    if (b < info.beta.min || b > info.beta.max) {
-      std::ostringstream message;
-      message << "--betas: " << b << " is outside the range the policy was trained on ["
-              << info.beta.min << ", " << info.beta.max << "] (" << sign_convention(info.metric)
-              << ")";
-      throw std::invalid_argument(message.str());
-    }
-  }
+  for (double b : state.betas) check_policy_beta(info.metric, info.beta, b, false);
   return state;
 }
 

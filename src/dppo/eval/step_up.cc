@@ -41,7 +41,7 @@ StepUpRow run_height(const StepUpOptions& options, double height, double beta) {
 }  // namespace
 
 std::vector<StepUpRow> step_up_experiment(const StepUpOptions& options) {
-  const auto betas = trial_betas(options.checkpoint, options.betas);
+  const auto betas = trial_betas(options.checkpoint, options.betas, options.allow_extrapolation);
   std::vector<StepUpRow> rows;
   for (double height : options.heights) {
     for (double beta : betas) rows.push_back(run_height(options, height, beta));

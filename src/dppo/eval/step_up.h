@@ -21,6 +21,7 @@ struct StepUpOptions {
   uint64_t seed = 1;
   std::vector<std::string> world_overrides;  // SessionOptions::world_overrides
   bool stochastic = false;                   // SessionOptions::stochastic
+  bool allow_extrapolation = false;          // betas beyond the trained range (trial_betas)
 };
 
 struct StepUpRow {

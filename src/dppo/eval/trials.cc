@@ -123,8 +123,14 @@ std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher&
   return records;
 }
 
-std::vector<double> trial_betas(const std::string& checkpoint, const std::vector<double>& betas) {
-  return betas.empty() ? default_sweep_betas(load_policy(checkpoint).config) : betas;
+std::vector<double> trial_betas(const std::string& checkpoint, const std::vector<double>& betas,
+                                bool allow_extrapolation) {
+  const TrainConfig config = load_policy(checkpoint).config;
+  const auto chosen = betas.empty() ? default_sweep_betas(config) : betas;
+  for (double b : chosen) {
+    check_policy_beta(config.risk.metric, config.risk.range(), b, allow_extrapolation);
+  }
+  return chosen;
 }
 
 std::vector<SpawnPose> spread_starts(int trials, double back, double across, uint64_t seed) {

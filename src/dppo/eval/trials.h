@@ -85,7 +85,9 @@ using TrialWatcher = std::function<void(const RobotView&, TrialRecord&)>;
 std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher& watch);
 
 // The betas to run: `betas`, or where empty the ones the checkpoint's method reports.
-std::vector<double> trial_betas(const std::string& checkpoint, const std::vector<double>& betas);
+// Each is checked against the policy's training range (check_policy_beta).
+std::vector<double> trial_betas(const std::string& checkpoint, const std::vector<double>& betas,
+                                bool allow_extrapolation);
 
 // Trials' start offsets: `trials` robots up to `back` m behind the start, across [-across,
 // across] m, heading within +-0.2 rad of +x.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 namespace dppo {
@@ -42,6 +43,26 @@ const RiskMetricInfo& risk_metric_info(RiskMetric metric) {
     if (row.metric == metric) return row;
   }
   throw std::invalid_argument("risk metric without a row in the table");
+}
+
+void check_policy_beta(RiskMetric metric, BetaRange trained, double beta,
+                       bool allow_extrapolation) {
+  std::ostringstream m;
+  m << "beta " << beta << ": ";
+  const BetaRange valid = valid_range(metric);
+  if (!std::isfinite(beta)) {
+    m << "not a finite number";
+  } else if (beta < valid.min || beta > valid.max) {
+    m << "outside " << to_string(metric) << "'s valid range [" << valid.min << ", " << valid.max
+      << "]";
+  } else if (!allow_extrapolation && (beta < trained.min || beta > trained.max)) {
+    m << "outside the range the policy was trained on [" << trained.min << ", " << trained.max
+      << "] (--allow-extrapolation runs it anyway)";
+  } else {
+    return;
+  }
+  m << "; " << sign_convention(metric);
+  throw std::invalid_argument(m.str());
 }
 
 double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }

@@ -52,6 +52,12 @@ inline BetaRange valid_range(RiskMetric m) { return risk_metric_info(m).valid; }
 inline double neutral_beta(RiskMetric m) { return risk_metric_info(m).neutral; }
 inline std::string sign_convention(RiskMetric m) { return risk_metric_info(m).sign_convention; }
 
+// Checks a beta a policy trained on `trained` is asked to run at: not finite, or outside the
+// metric's valid range, is an error; outside `trained`, too, unless extrapolation is allowed (the
+// paper: such betas give "stable but more risk-averse or affine behavior"). Throws
+// std::invalid_argument naming the beta, the range and the sign convention.
+void check_policy_beta(RiskMetric metric, BetaRange trained, double beta, bool allow_extrapolation);
+
 // g_beta(tau) for tau in [0, 1].
 double distort(RiskMetric metric, double beta, double tau);
 

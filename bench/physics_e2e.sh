@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# End-to-end training speed (collection + update) of DPPO-Wang on rough terrain under two physics
+# settings, alternated ROUNDS times on the same machine: configs/rough/dppo_wang.toml (the model
+# file's elliptic cones) and configs/rough/dppo_wang_pyramidal.toml; env steps per second over
+# iterations 2..ITERATIONS of fresh runs, from their own metrics (start-up and the first update
+# left out), and the update's share of the time.
+#   [DPPO=binary] bench/physics_e2e.sh [ITERATIONS=5] [ROUNDS=2] [THREADS=2]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+dppo="${DPPO:-build/dppo}"
+iterations="${1:-5}" rounds="${2:-2}" threads="${3:-2}"
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+for round in $(seq "$rounds"); do
+  for config in dppo_wang dppo_wang_pyramidal; do
+    out="$dir/$config.$round"
+    "$dppo" train --config "configs/rough/$config.toml" --set runner.iterations="$iterations" \
+      --threads "$threads" --out "$out" > "$out.log" 2>&1
+    python3 - "$out/metrics.jsonl" "$config" "$round" <<'PY'
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])][1:]
+steps = rows[-1]["total_steps"] - rows[0]["total_steps"]
+seconds = rows[-1]["elapsed_s"] - rows[0]["elapsed_s"]
+update = sum(r["update_s"] for r in rows[1:])
+print("%-22s round %s: %6.0f env steps/s (update %2.0f%% of the time)"
+      % (sys.argv[2], sys.argv[3], steps / seconds, 100 * update / seconds))
+PY
+  done
+done
