@@ -103,8 +103,13 @@ def discover(paths):
             except (OSError, ValueError):
                 return
             name = os.path.basename(path)[:-len(".json")]
-            if name in GENERIC_TABLE_NAMES:  # results/locomotion_rough/wang/risk_table.json: wang
-                name = os.path.basename(os.path.dirname(os.path.abspath(path)))
+            base, sampled = (name[:-len("_sampled")], "_sampled") if name.endswith("_sampled") \
+                else (name, "")
+            folder = os.path.basename(os.path.dirname(os.path.abspath(path)))
+            if base in GENERIC_TABLE_NAMES:  # results/locomotion_rough/wang/risk_table.json: wang
+                name = folder + sampled
+            elif name.startswith("calibrate_"):  # critic_calibration/NAME/calibrate_pit: NAME_pit
+                name = folder + "_" + name[len("calibrate_"):]
             if isinstance(rows, dict) and "rows" in rows and "distributions" in rows:
                 tables.append(Table(name, path, "calibration", rows["rows"],
                                     rows["distributions"]))

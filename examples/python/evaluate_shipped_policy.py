@@ -17,6 +17,7 @@ parser = argparse.ArgumentParser()
 parser.add_argument("checkpoint", nargs="?", default="results/locomotion_rough/wang/latest.pt")
 parser.add_argument("--episodes", type=int, default=200)
 parser.add_argument("--threads", type=int, default=2)
+parser.add_argument("--seed", type=int, default=12345)  # dppo eval's default
 args = parser.parse_args()
 torch.set_num_threads(args.threads)
 
@@ -31,7 +32,7 @@ with tempfile.NamedTemporaryFile("w", suffix=".toml") as config:
                             set={"locomotion.eval_robots_per_tile": 1}, threads=args.threads,
                             evaluation=True, beta=beta)
         env.set_trained_steps(policy.steps_per_env)
-        obs, _ = env.reset(seed=1)
+        obs, _ = env.reset(seed=args.seed)
         first = {}
         with torch.no_grad():
             while len(first) < args.episodes:

@@ -41,12 +41,11 @@ def load(path):
 
 def metric(name):
     """RiskMetric by name: neutral | wang | cvar | var."""
-    return RiskMetric.__members__[name] if name in RiskMetric.__members__ else _unknown(name)
-
-
-def _unknown(name):
-    raise ValueError(
-        f"unknown risk metric '{name}': expected one of {', '.join(RiskMetric.__members__)}")
+    try:
+        return RiskMetric.__members__[name]
+    except KeyError:
+        raise ValueError(f"unknown risk metric '{name}': expected one of "
+                         f"{', '.join(RiskMetric.__members__)}") from None
 
 
 __version__ = "0.1.0"
