@@ -99,6 +99,15 @@ if(DPPO_WITH_VIZ)
   target_compile_definitions(dppo_cli PRIVATE DPPO_WITH_VIZ)
 endif()
 target_precompile_headers(dppo_cli REUSE_FROM dppo)
+# `dppo --version`: the version and the commit it was built from (read when CMake configures,
+# which scripts/build.sh does at every build)
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE DPPO_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT DPPO_GIT_COMMIT)
+  set(DPPO_GIT_COMMIT unknown)
+endif()
+set_source_files_properties(${PROJECT_SOURCE_DIR}/apps/main.cc PROPERTIES COMPILE_DEFINITIONS
+                            "DPPO_VERSION=\"${PROJECT_VERSION}\";DPPO_GIT_COMMIT=\"${DPPO_GIT_COMMIT}\"")
 
 if(DPPO_BUILD_TESTS)
   include(CTest)

@@ -331,6 +331,22 @@ TEST(Cli, BetasOutsideThePoliciesRangeAreRefused) {
   EXPECT_NE(r.output.find("not a finite number"), std::string::npos) << r.output;
 }
 
+TEST(Cli, UnknownCommandsGetADidYouMeanAndHelpTakesACommand) {
+  auto r = run("trian --out x");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("unknown command 'trian'; did you mean 'train'?"), std::string::npos)
+      << r.output;
+  r = run("help eval");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("--episodes"), std::string::npos) << r.output;
+  r = run("help");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("stepup"), std::string::npos) << r.output;
+  r = run("--version");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.rfind("dppo 0.1.0 (commit ", 0), 0u) << r.output;
+}
+
 TEST(Cli, HelpExplainsEveryCommand) {
   std::vector<std::string> commands = {"train", "eval", "config", "export", "stepup"};
 #ifdef DPPO_WITH_VIZ
