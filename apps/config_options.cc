@@ -13,11 +13,9 @@ void ConfigOptions::add_to(CLI::App& command) {
   std::string tasks;
   for (const auto& t : task_names()) tasks += (tasks.empty() ? "" : ", ") + t;
   command.add_option("--task", task, "task to use (" + tasks + "); overrides the config's task");
-  command
-      .add_option("--config", config_file,
-                  "TOML config file (see `dppo config`). The tested recipes are configs/*.toml "
-                  "(e.g. configs/risky_bridge_wang.toml); without one, the built-in defaults")
-      ->check(CLI::ExistingFile);
+  command.add_option("--config", config_file,
+                     "TOML config file (see `dppo config`). The tested recipes are configs/*.toml "
+                     "(e.g. configs/risky_bridge_wang.toml); without one, the built-in defaults");
   command.add_option("--set", overrides, "override one key, e.g. --set ppo.learning_rate=3e-4")
       ->take_all();
   command.add_option("--threads", threads,

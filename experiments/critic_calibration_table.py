@@ -35,7 +35,7 @@ for folder in sorted(glob.glob(os.path.join(root, "*"))):
     print("\naverse premium (mean - Wang(+1.5) value, 0.6 m before the edge): " +
           ", ".join(f"{100 * h:.0f} cm {v:.3f}" for h, v in sorted(premium.items())))
     for terrain in ("pit", "stairs_down"):
-        for world in ("", "_randomized"):
+        for world in ("", "_randomized", "_sampled", "_randomized_sampled"):
             cal = os.path.join(folder, f"calibrate_{terrain}{world}.json")
             if not os.path.exists(cal):
                 continue
@@ -44,7 +44,8 @@ for folder in sorted(glob.glob(os.path.join(root, "*"))):
             for x in rows:
                 by_beta.setdefault(x["beta"], []).append(x)
             print(f"\n`dppo calibrate` on {terrain} tiles, "
-                  f"{'training' if world else 'evaluation'} world: " + "; ".join(
+                  f"{'training' if 'randomized' in world else 'evaluation'} world, "
+                  f"{'drawn' if 'sampled' in world else 'mean'} actions: " + "; ".join(
                       f"beta {b:+g}: error {xs[0]['calibration_error']:.3f}, share below "
                       f"q5% {min(xs, key=lambda x: abs(x['tau'] - 0.05))['observed']:.2f}, "
                       f"below the median {min(xs, key=lambda x: abs(x['tau'] - 0.5))['observed']:.2f}"

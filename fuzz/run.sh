@@ -32,6 +32,8 @@ flags=(-std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recov
   --out "$work/seeds_runtime_policy/policy.bin" > /dev/null
 cp "$work/run/latest.pt" "$work/seeds_sealed_file/latest.pt"
 find configs -name '*.toml' | while read -r f; do cp "$f" "$work/seeds_config/${f//\//_}"; done
+# a key of 30,000 dotted parts (it crashed toml++'s parser before the guard refused it)
+python3 -c 'print("a" + ".a" * 30000 + " = 1")' > "$work/seeds_config/deep_key.toml"
 
 for target in $targets; do
   start=$(date +%s.%N)

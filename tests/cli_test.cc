@@ -1,5 +1,6 @@
 // End-to-end runs of the real `dppo` program: train, resume, interrupt, eval, bad input.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -345,6 +346,46 @@ TEST(Cli, UnknownCommandsGetADidYouMeanAndHelpTakesACommand) {
   r = run("--version");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.output.rfind("dppo 0.1.0 (commit ", 0), 0u) << r.output;
+}
+
+// Config inputs are regular files of bounded size, read with their path in every error; a key
+// of very many dotted parts is refused before toml++ (which it would crash) sees it.
+TEST(Cli, ConfigInputsThatCannotBeReadAreRefusedWithTheirPath) {
+  const auto dir = fresh_dir("config_inputs");
+  fs::create_directories(dir);
+  auto r = run("train --config " + (dir / "missing.toml").string() + " --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("missing.toml: cannot open: No such file"), std::string::npos)
+      << r.output;
+  r = run("train --config /dev/zero --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("/dev/zero: is not a regular file"), std::string::npos) << r.output;
+  const auto fifo = dir / "fifo.toml";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  r = run("train --config " + fifo.string() + " --out " + dir.string());  // would block for ever
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("is not a regular file"), std::string::npos) << r.output;
+  {
+    std::ofstream big(dir / "big.toml");
+    big << "# " << std::string(2 << 20, 'x') << "\n";
+  }
+  r = run("train --config " + (dir / "big.toml").string() + " --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("more than the 1048576"), std::string::npos) << r.output;
+  std::string deep = "a";
+  for (int k = 0; k < 30000; ++k) deep += ".a";
+  {
+    std::ofstream file(dir / "deep.toml");
+    file << deep << " = 1\n";
+  }
+  r = run("train --config " + (dir / "deep.toml").string() + " --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output.substr(0, 300);  // not 139 (SIGSEGV)
+  EXPECT_NE(r.output.find("deep.toml:1: a key of more than 64 dotted parts"), std::string::npos)
+      << r.output.substr(0, 300);
+  r = run("train --set " + deep + "=1 --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output.substr(0, 300);
+  EXPECT_NE(r.output.find("a key of more than 64 dotted parts"), std::string::npos)
+      << r.output.substr(0, 300);
 }
 
 TEST(Cli, HelpExplainsEveryCommand) {

@@ -171,7 +171,7 @@ TEST(Config, ABaseFileIsAppliedFirstRelativeToTheFile) {
   write(dir / "missing.toml", "base = \"nowhere.toml\"\n");
   EXPECT_NE(error_of([&] {
               apply_config_file(c, (dir / "missing.toml").string());
-            }).find("nowhere.toml: cannot open config file"),
+            }).find("nowhere.toml: cannot open: No such file"),
             std::string::npos);
 }
 

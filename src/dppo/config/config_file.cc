@@ -14,6 +14,7 @@
 
 #include "dppo/config/toml_guard.h"
 #include "dppo/tasks/task_configs.h"
+#include "dppo/util/files.h"
 
 namespace dppo {
 
@@ -211,11 +212,13 @@ namespace {
 // A file's `base = "other.toml"` (relative to the file) is applied first, then the file's keys.
 void apply_config_file(TrainConfig& config, const std::filesystem::path& path, int depth) {
   if (depth > 8) throw ConfigError(path.string() + ": key 'base': more than 8 nested bases");
-  std::ifstream file(path);
-  if (!file) throw ConfigError(path.string() + ": cannot open config file");
-  std::stringstream text;
-  text << file.rdbuf();
-  toml::table table = parse(text.str(), path.string());
+  std::string text;
+  try {  // a regular file of at most 1 MB: never a FIFO that blocks or /dev/zero that never ends
+    text = read_regular_file(path, kMaxConfigBytes);
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(e.what());
+  }
+  toml::table table = parse(text, path.string());
   if (const auto* base = table.get("base")) {
     if (!base->is_string()) {
       throw ConfigError(path.string() + ": key 'base': expected the path of a config file");

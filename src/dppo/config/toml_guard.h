@@ -11,7 +11,13 @@
 
 namespace dppo {
 
-// Throws ConfigError "SOURCE:LINE: ..." at the first byte >= 0x80.
+// A key or table header of very many dotted parts makes toml++ recurse once per part until the
+// stack overflows (30,000 parts, about 60 KB, crash it): a line with more than kMaxKeyParts dots
+// that start a key part (a dot before a letter, an underscore or a quote; not 1.5) is refused.
+inline constexpr int kMaxKeyParts = 64;
+
+// Throws ConfigError "SOURCE:LINE: ..." at the first byte >= 0x80, or at the first line with more
+// than kMaxKeyParts key-part dots.
 void check_toml_text(std::string_view text, const std::string& source);
 
 }  // namespace dppo

@@ -81,7 +81,7 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   }
 }
 
-std::string read_regular_file(const std::filesystem::path& path) {
+std::string read_regular_file(const std::filesystem::path& path, uintmax_t max_bytes) {
   struct stat info {};
   if (stat(path.c_str(), &info) != 0) {
     throw failure(path, std::string("cannot open: ") + std::strerror(errno));
@@ -89,6 +89,10 @@ std::string read_regular_file(const std::filesystem::path& path) {
   if (!S_ISREG(info.st_mode)) {
     throw failure(path, S_ISDIR(info.st_mode) ? "is a directory, expected a file"
                                               : "is not a regular file (FIFO, device or socket)");
+  }
+  if (static_cast<uintmax_t>(info.st_size) > max_bytes) {
+    throw failure(path, "is " + std::to_string(info.st_size) + " bytes, more than the " +
+                            std::to_string(max_bytes) + " it may have");
   }
   std::ifstream file(path, std::ios::binary);
   if (!file) throw failure(path, "cannot open for reading");

@@ -23,8 +23,10 @@ uint64_t read_little_endian(const std::string& in, size_t offset, int bytes);
 void write_file_atomically(const std::filesystem::path& path, const std::string& bytes);
 
 // The whole content of a regular file. Refuses directories, FIFOs, devices and sockets before
-// opening them (a FIFO would block for ever) and names the path in every error.
-std::string read_regular_file(const std::filesystem::path& path);
+// opening them (a FIFO would block for ever), files larger than max_bytes, and names the path in
+// every error.
+std::string read_regular_file(const std::filesystem::path& path, uintmax_t max_bytes = UINTMAX_MAX);
+inline constexpr uintmax_t kMaxConfigBytes = 1 << 20;  // config files: 1 MB
 
 // A sealed file: "DPPOSEAL", a format version, the payload's length and CRC-32C, the payload.
 std::string seal(const std::string& payload);
