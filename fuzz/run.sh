@@ -22,7 +22,7 @@ flags=(-std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recov
 # release library Debian ships, with NDEBUG (its debug asserts fire on input it then rejects)
 "$cxx" "${flags[@]}" -DTOML_HEADER_ONLY=1 -DNDEBUG fuzz/config_fuzz.cc src/dppo/config/*.cc \
   src/dppo/tasks/task_configs.cc src/dppo/tasks/*/*_config.cc src/dppo/tasks/locomotion/terrain.cc \
-  src/dppo/risk/distortion.cc -o "$work/config_fuzz"
+  src/dppo/risk/distortion.cc src/dppo/util/files.cc -o "$work/config_fuzz"
 
 # seeds: real files of a one-iteration run
 "$dppo" train --task risky_bridge --threads 1 --set env.num_envs=8 --set runner.steps_per_env=4 \
