@@ -14,8 +14,8 @@
 #   experiments/algorithm_comparison.sh save   TERRAIN [METHOD...]  keep runs stopped midway
 #   experiments/algorithm_comparison.sh table  TERRAIN              the comparison table
 # TERRAIN: flat | rough (configs/TERRAIN/METHOD.toml). METHOD defaults to dppo ppo dsac.
-# Environment: SEEDS (default "1 2 3"), ITERATIONS (default 150: the budget of README's
-# "Experiment A"), EPISODES (default 100), JOBS (runs at a time, default 2, each with
+# Environment: SEEDS (default "1 2 3"), ITERATIONS (default 150: the budget of
+# docs/experiments/experiment_a.md), EPISODES (default 100), JOBS (runs at a time, default 2, each with
 # THREADS threads, default 2 / JOBS, which evaluations use too; a run's output goes to its run
 # directory's train.log), DPPO
 # (the binary, default build/dppo).
