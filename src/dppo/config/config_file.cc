@@ -14,6 +14,7 @@
 
 #include "dppo/config/toml_guard.h"
 #include "dppo/tasks/task_configs.h"
+#include "dppo/util/edit_distance.h"
 #include "dppo/util/files.h"
 
 namespace dppo {
@@ -29,21 +30,6 @@ std::vector<Field> fields(TrainConfig& c) {
 
 std::string error_prefix(const std::string& source, const std::string& key) {
   return source + ": key '" + key + "': ";
-}
-
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diagonal = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
 }
 
 std::string unknown_key_message(const std::vector<Field>& all, const std::string& key) {
