@@ -24,10 +24,12 @@ struct ConfigOptions {
   TrainConfig resolve(TrainConfig base) const;  // from `base` instead of a base file
 };
 
-// --checkpoint FILE or --run DIR (meaning DIR/latest.pt): exactly one.
+// --checkpoint FILE or --run DIR (meaning DIR/latest.pt, or with --iteration N
+// DIR/checkpoint_N.pt): exactly one.
 struct CheckpointOptions {
   std::string checkpoint;
   std::string run;
+  long iteration = -1;
 
   void add_to(CLI::App& command);
   std::string path() const;  // throws unless exactly one was given
@@ -41,6 +43,10 @@ LoadedPolicy load_for_evaluation(const std::string& path, const std::vector<std:
 // in changes (e.g. --set locomotion.control.torque_limit=60), the policy does not.
 void add_world_overrides(CLI::App& command, std::vector<std::string>& overrides);
 
+// --threads N for a command that simulates robots: threads stepping the physics (1 = the caller
+// only, 0 = every core); results do not depend on it.
+void add_threads_option(CLI::App& command, int& threads);
+
 // --allow-extrapolation: betas outside the range the policy was trained on are run, not refused.
 void add_extrapolation_flag(CLI::App& command, bool& allow);
 
@@ -52,7 +58,9 @@ void add_play_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 void add_step_up_command(CLI::App& app);
 void add_course_command(CLI::App& app);
+void add_navigate_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
+void add_report_command(CLI::App& app);
 
 // A command's callback: runs body; an exception becomes one "error: ..." line and exit code 1,
 // a nonzero result that exit code (both through CLI::RuntimeError).

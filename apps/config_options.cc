@@ -1,6 +1,9 @@
 #include <torch/torch.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
+#include <vector>
 
 #include "commands.h"
 #include "dppo/config/config_file.h"
@@ -42,13 +45,34 @@ TrainConfig ConfigOptions::resolve(TrainConfig config) const {
 void CheckpointOptions::add_to(CLI::App& command) {
   command.add_option("--checkpoint", checkpoint, "checkpoint file (.pt)");
   command.add_option("--run", run, "run directory (uses DIR/latest.pt)");
+  command.add_option("--iteration", iteration,
+                     "with --run: DIR/checkpoint_N.pt, the numbered checkpoint of iteration N");
 }
 
 std::string CheckpointOptions::path() const {
   if (checkpoint.empty() == run.empty()) {
     throw std::runtime_error("give exactly one of --checkpoint FILE or --run DIR");
   }
-  return checkpoint.empty() ? run + "/latest.pt" : checkpoint;
+  if (iteration < 0) return checkpoint.empty() ? run + "/latest.pt" : checkpoint;
+  if (run.empty()) throw std::runtime_error("--iteration goes with --run DIR");
+  const std::string path = run + "/checkpoint_" + std::to_string(iteration) + ".pt";
+  if (std::filesystem::exists(path)) return path;
+  std::vector<long> kept;  // the numbered checkpoints the run has, to name them
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(run, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with("checkpoint_") && name.ends_with(".pt")) {
+      try {
+        kept.push_back(std::stol(name.substr(11, name.size() - 14)));
+      } catch (const std::exception&) {
+      }
+    }
+  }
+  std::sort(kept.begin(), kept.end());
+  std::string list;
+  for (long k : kept) list += (list.empty() ? "" : ", ") + std::to_string(k);
+  throw std::runtime_error(path + ": not found (the run's numbered checkpoints: " +
+                           (list.empty() ? std::string("none") : list) + ")");
 }
 
 void add_world_overrides(CLI::App& command, std::vector<std::string>& overrides) {
@@ -59,6 +83,15 @@ void add_world_overrides(CLI::App& command, std::vector<std::string>& overrides)
       ->take_all();
 }
 
+void add_threads_option(CLI::App& command, int& threads) {
+  command
+      .add_option("--threads", threads,
+                  "threads stepping the robots (1: one, 0: every core); the results do not depend "
+                  "on it")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+}
+
 void add_extrapolation_flag(CLI::App& command, bool& allow) {
   command.add_flag("--allow-extrapolation", allow,
                    "run betas outside the range the policy was trained on (refused by default)");
@@ -67,7 +100,10 @@ void add_extrapolation_flag(CLI::App& command, bool& allow) {
 LoadedPolicy load_for_evaluation(const std::string& path, const std::vector<std::string>& overrides,
                                  int threads) {
   auto loaded = load_policy(path);
-  for (const auto& o : overrides) apply_override(loaded.config, o);
+  for (const auto& o : overrides) {
+    check_world_override(o, loaded.config.task);
+    apply_override(loaded.config, o);
+  }
   validate(loaded.config);
   if (threads > 0) loaded.config.env.num_threads = loaded.config.runner.torch_threads = threads;
   torch::set_num_threads(resolve_threads(loaded.config.runner.torch_threads));

@@ -20,6 +20,11 @@ int run_export(const ExportArgs& args) {
     throw std::runtime_error("--with-critic: the runtime format holds the actor only");
   }
   const std::filesystem::path path = args.source.path();
+  std::error_code error;
+  if (std::filesystem::equivalent(path, args.out, error)) {
+    throw std::runtime_error("--out " + args.out + " is the checkpoint being exported (" +
+                             path.string() + "): choose another file");
+  }
   const ExportedPolicy policy = extract_policy(load_policy(path), args.with_critic);
   if (args.format == "torchscript") {
     write_torchscript(policy, args.out);

@@ -65,7 +65,9 @@ int main(int argc, char** argv) {
 #endif
   dppo::cli::add_step_up_command(app);
   dppo::cli::add_course_command(app);
+  dppo::cli::add_navigate_command(app);
   dppo::cli::add_calibrate_command(app);
+  dppo::cli::add_report_command(app);
   std::vector<std::string> args(argv, argv + argc);
   app.name(args[0]);  // as CLI11_PARSE names it in the usage line
   if (!rewrite_command(app, args)) return 1;

@@ -45,9 +45,28 @@ void add_view_options(CLI::App& command, ViewArgs& args) {
   command.add_option("--height", v.height, "image height in pixels")
       ->check(CLI::Range(16, 4320))
       ->capture_default_str();
+  command
+      .add_option("--command", v.command,
+                  "the starting command vx,vy,yaw_rate in m/s, m/s, rad/s (keys change it in "
+                  "play; default 0,0,0: standing)")
+      ->delimiter(',')
+      ->expected(3);
   command.add_flag("--no-overlay", args.no_overlay, "hide the text and value-distribution overlay");
-  command.add_option("--seed", v.session.seed, "seed of the scene's random terrain");
+  command.add_option("--seed", v.session.seed, "seed of the scene's random terrain")
+      ->capture_default_str();
+  add_threads_option(command, v.session.threads);
   add_world_overrides(command, v.session.world_overrides);
+}
+
+// before anything is simulated: ffmpeg picks the format from the extension
+void check_video_target(const std::string& out) {
+  if (out.ends_with("/")) return;
+  for (const char* extension : {".mp4", ".mkv", ".webm", ".mov"}) {
+    if (out.ends_with(extension)) return;
+  }
+  throw std::invalid_argument("--out " + out +
+                              ": expected a video file (.mp4, .mkv, .webm, .mov) or a directory "
+                              "ending in / for PNG frames");
 }
 
 }  // namespace
@@ -59,13 +78,18 @@ void add_play_command(CLI::App& app) {
       "live, several robots with different betas side by side.\nKeys: " +
           key_help());
   auto args = std::make_shared<ViewArgs>();
-  auto quit_after = std::make_shared<double>(0.0);
+  auto play = std::make_shared<viz::PlayOptions>();
   add_view_options(*command, *args);
-  command->add_option("--quit-after", *quit_after,
+  command->add_option("--quit-after", play->quit_after,
                       "close after this many simulated seconds (0: when the window closes)");
-  command->callback([args, quit_after] {
+  command->add_option("--timeline", play->timeline,
+                      "timeline TOML file of command and beta changes (as record's), applied as "
+                      "simulated time passes; keys still work");
+  command->callback([args, play] {
     run_command([&] {
-      viz::run_viewer({args->resolve(), *quit_after});
+      viz::PlayOptions options = *play;
+      options.view = args->resolve();
+      viz::run_viewer(options);
       return 0;
     });
   });
@@ -82,7 +106,7 @@ void add_record_command(CLI::App& app) {
   command->add_option("--timeline", record->timeline, "timeline TOML file")
       ->check(CLI::ExistingFile);
   command->add_option("--duration", record->duration,
-                      "s to record without a timeline (robots stand at their betas, command 0)");
+                      "s to record without a timeline (robots at their betas under --command)");
   command->add_option("--out", record->out, "video file (.mp4) or directory ending in / for PNGs")
       ->required();
   command->add_option("--fps", record->fps, "frames per second")
@@ -90,6 +114,7 @@ void add_record_command(CLI::App& app) {
       ->capture_default_str();
   command->callback([args, record] {
     run_command([&] {
+      check_video_target(record->out);
       viz::RecordOptions options = *record;
       options.view = args->resolve();
       const int frames = viz::record(options);

@@ -21,6 +21,7 @@
 # (the binary, default build/dppo).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source experiments/lib.sh
 action="${1:?usage: experiments/algorithm_comparison.sh train|eval|sweep|save|table TERRAIN [METHOD...]}"
 terrain="${2:?terrain: flat | rough}"
 shift 2
@@ -39,35 +40,16 @@ eval_options=(--episodes "$episodes" --threads "$threads")
 runs="runs/experiments/algorithm_comparison/$terrain"
 kept="results/algorithm_comparison/$terrain"
 
-iteration_of() {  # the last iteration in a run's metrics (0 if none)
-  python3 -c 'import json, sys
-rows = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
-print(int(rows[-1]["iteration"]) if rows else 0)' "$1" 2>/dev/null || echo 0
-}
-
-restore() {  # a run directory that is gone (a new machine) continues from results/
-  local run="$1" keep="$2"
-  [ -f "$run/latest.pt" ] || [ ! -f "$keep/latest.pt" ] || {
-    mkdir -p "$run"
-    cp "$keep/latest.pt" "$keep/config.toml" "$keep/metrics.jsonl" "$run/"
-    echo "restored $run from $keep"
-  }
-}
-
-save() {  # latest checkpoint, config and every 10th metrics row (by iteration number)
-  local run="$1" keep="$2"
-  mkdir -p "$keep"
-  cp "$run/latest.pt" "$keep/latest.pt.tmp" && mv "$keep/latest.pt.tmp" "$keep/latest.pt"
-  cp "$run/config.toml" "$keep/config.toml"
-  python3 experiments/trim_metrics.py "$run/metrics.jsonl" > "$keep/metrics.jsonl"
-}
-
 train_one() {
   local method="$1" seed="$2"
   local run="$runs/$method/seed$seed" keep="$kept/$method/seed$seed"
-  restore "$run" "$keep"
+  restore_run "$run" "$keep"
+  if [ ! -f "$run/latest.pt" ] && [ "$(last_iteration "$keep/metrics.jsonl")" -ge "$iterations" ]; then
+    echo "done: $keep (kept without its checkpoint)"
+    return
+  fi
   if [ -f "$run/latest.pt" ]; then
-    [ "$(iteration_of "$run/metrics.jsonl")" -ge "$iterations" ] && { echo "done: $run"; return; }
+    [ "$(last_iteration "$run/metrics.jsonl")" -ge "$iterations" ] && { echo "done: $run"; return; }
     $dppo train --resume --out "$run" --set "runner.iterations=$iterations" \
       --set "env.num_threads=$threads" --set "runner.torch_threads=$threads"
   else
@@ -75,19 +57,19 @@ train_one() {
       --set "runner.iterations=$iterations" --set "env.num_threads=$threads" \
       --set "runner.torch_threads=$threads" --out "$run"
   fi
-  save "$run" "$keep"
+  keep_run "$run" "$keep"
 }
 
 eval_one() {  # learning curve of the evaluation return: every numbered checkpoint, and the last
   local method="$1" seed="$2"
   local run="$runs/$method/seed$seed" keep="$kept/$method/seed$seed"
-  restore "$run" "$keep"
+  restore_run "$run" "$keep"
   [ -f "$run/config.toml" ] || return 0  # never trained
   mkdir -p "$keep/eval"
   local neutral
   neutral="--betas=$(python3 experiments/neutral_beta.py "$run/config.toml")"
   if [ "${STOCHASTIC:-0}" = 1 ]; then  # the last checkpoint, actions drawn as in training
-    local json="$keep/eval/it$(iteration_of "$run/metrics.jsonl")_sampled.json"
+    local json="$keep/eval/it$(last_iteration "$run/metrics.jsonl")_sampled.json"
     [ -f "$json" ] || $dppo eval --checkpoint "$run/latest.pt" --stochastic "$neutral" \
       "${eval_options[@]}" --out "$json" > /dev/null
     return 0
@@ -96,7 +78,7 @@ eval_one() {  # learning curve of the evaluation return: every numbered checkpoi
     [ -f "$checkpoint" ] || continue
     local it="${checkpoint##*_}"
     it="${it%.pt}"
-    [ "$checkpoint" = "$run/latest.pt" ] && it="$(iteration_of "$run/metrics.jsonl")"
+    [ "$checkpoint" = "$run/latest.pt" ] && it="$(last_iteration "$run/metrics.jsonl")"
     local json="$keep/eval/it$it.json"
     [ -f "$json" ] || $dppo eval --checkpoint "$checkpoint" "$neutral" "${eval_options[@]}" \
       --out "$json" > /dev/null
@@ -107,7 +89,7 @@ sweep_one() {  # the risk sweep (every beta the method reports) of the last chec
   local method="$1" seed="$2"
   local run="$runs/$method/seed$seed" keep="$kept/$method/seed$seed"
   local table="$kept/$method/${method}_seed$seed.json"  # named for the report's groups
-  restore "$run" "$keep"
+  restore_run "$run" "$keep"
   [ -f "$table" ] && return 0
   $dppo eval --checkpoint "$run/latest.pt" "${eval_options[@]}" --out "$table.tmp" > /dev/null
   mv "$table.tmp" "$table"
@@ -140,7 +122,7 @@ case "$action" in
     for seed in $seeds; do
       for method in "${methods[@]}"; do
         if [ -f "$runs/$method/seed$seed/latest.pt" ]; then
-          save "$runs/$method/seed$seed" "$kept/$method/seed$seed"
+          keep_run "$runs/$method/seed$seed" "$kept/$method/seed$seed"
         fi
       done
     done

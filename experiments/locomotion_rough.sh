@@ -16,6 +16,7 @@
 # continues the latest saved state. RUN_DIR defaults to runs/experiments/rough_METHOD.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source experiments/lib.sh
 action="${1:-train}"
 method="${2:-wang}"
 run="${3:-runs/experiments/rough_$method}"
@@ -32,17 +33,9 @@ case "$method" in
      exit 2 ;;
 esac
 
-restore() {
-  [ -f "$run/latest.pt" ] && return 0
-  [ -f "$kept/latest.pt" ] || return 0
-  mkdir -p "$run"
-  cp "$kept/latest.pt" "$kept/config.toml" "$kept/metrics.jsonl" "$run/"
-  echo "restored $run from $kept"
-}
-
 case "$action" in
   train)
-    restore
+    restore_run "$run" "$kept"
     if [ -f "$run/latest.pt" ]; then
       $dppo train --resume --out "$run"
     else
@@ -50,14 +43,11 @@ case "$action" in
     fi
     ;;
   save)
-    mkdir -p "$kept"
-    cp "$run/latest.pt" "$kept/latest.pt.tmp" && mv "$kept/latest.pt.tmp" "$kept/latest.pt"
-    cp "$run/config.toml" "$kept/config.toml"
-    python3 experiments/trim_metrics.py "$run/metrics.jsonl" > "$kept/metrics.jsonl"
+    keep_run "$run" "$kept"
     du -h "$kept/latest.pt"
     ;;
   eval)
-    restore
+    restore_run "$run" "$kept"
     $dppo eval --checkpoint "$run/latest.pt" --episodes 200 \
       --set locomotion.eval_robots_per_tile=1 --out "$kept/risk_table.json"
     $dppo stepup --checkpoint "$run/latest.pt" --trials 40 --speed 1.2 \

@@ -16,9 +16,13 @@
 #                                 the returns realised (experiments/critic_calibration.sh)
 #   results/report/experiment_b/  experiment B's figure: the DPPO family at N = 200 quantiles
 #                                 and the PPO baselines (experiment_b_n100/: the family at N = 100)
-#   experiments/report.sh
+#   results/report/critic_training/  the critic issue's training changes (experiments/critic_training.sh)
+#   results/report/navigation/    routes on the course with beta planners (docs/experiments/navigation.md)
+#   experiments/report.sh         (REPORT_DIR=DIR: the reports into DIR instead, results/ untouched:
+#                                 how tests/report_reproducible.sh checks that no figure changes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+root="${REPORT_DIR:-results/report}"
 report() {
   local out=$1 title=$2
   shift 2
@@ -28,34 +32,39 @@ report() {
     --title "$title"
   return 0
 }
-rm -rf results/report
-report results/report/risky_bridge "dppo: risky_bridge (DPPO-Wang on 10 seeds, DPPO-CVaR, PPO)" \
+rm -rf "$root"
+report "$root/risky_bridge" "dppo: risky_bridge (DPPO-Wang on 10 seeds, DPPO-CVaR, PPO)" \
   results/risky_bridge_seeds results/risky_bridge_baselines results/calibration/risky_bridge_wang.json
-report results/report/rough "dppo: the quadruped on rough terrain" results/locomotion_rough
-report results/report/weak_robot "dppo: the alive-x2 policy (80 N m) and its fine-tunes on a 45 N m robot" \
+report "$root/rough" "dppo: the quadruped on rough terrain" results/locomotion_rough
+report "$root/weak_robot" "dppo: the alive-x2 policy (80 N m) and its fine-tunes on a 45 N m robot" \
   results/locomotion_rough/wang_alive2 results/locomotion_rough/weak_t45 \
   results/locomotion_rough/weak_t45_seed2
-report results/report/weak_robot_variants \
+report "$root/weak_robot_variants" \
   "dppo: fine-tunes from a fresh optimiser on the 45 N m robot (as before, the critic seeing beta, a fall at the expected value) and on the 80 N m one (a fall at the expected value)" \
   results/locomotion_rough/weak_t45s results/locomotion_rough/weak_t45b \
   results/locomotion_rough/weak_t45b_seed2 results/locomotion_rough/weak_t45p \
   results/locomotion_rough/weak_p80
-report results/report/weak_robot_f80 \
+report "$root/weak_robot_f80" \
   "dppo: the 80 N m robot fine-tuned with a reward of -5 for a fall (f80), three seeds" \
   results/locomotion_rough/weak_f80 results/locomotion_rough/weak_f80_seed2 \
   results/locomotion_rough/weak_f80_seed3
-report results/report/critic_calibration \
+report "$root/critic_calibration" \
   "dppo: the critic at the step against what followed (calibration where the refusal is tested)" \
   results/critic_calibration
-report results/report/comparison_flat "dppo: experiment A on flat ground (one budget)" \
+report "$root/comparison_flat" "dppo: experiment A on flat ground (one budget)" \
   results/algorithm_comparison/flat
 rough=results/algorithm_comparison/rough
-report results/report/comparison_rough "dppo: experiments A and B on rough terrain (one budget)" \
+report "$root/comparison_rough" "dppo: experiments A and B on rough terrain (one budget)" \
   "$rough"
-report results/report/experiment_b "dppo: experiment B, the DPPO family at N = 200 quantiles and the PPO baselines" \
+report "$root/experiment_b" "dppo: experiment B, the DPPO family at N = 200 quantiles and the PPO baselines" \
   "$rough"/{dppo_wang,dppo_wang_qh,dppo_wang_srl,dppo_wang_1step,dppo_cvar,ppo,ppo1,ppo2}
-report results/report/experiment_b_n100 "dppo: experiment B, the DPPO family at N = 100 quantiles" \
+report "$root/experiment_b_n100" "dppo: experiment B, the DPPO family at N = 100 quantiles" \
   "$rough"/{dppo_wang_n100,dppo_wang_qh_n100,dppo_wang_srl_n100,dppo_wang_1step_n100,dppo_cvar_n100,dppo_wang_raw_obs}
+report "$root/critic_training" "dppo: the critic issue's training changes, fine-tuned on three seeds" \
+  results/critic_training
+report "$root/navigation" "dppo: risk-aware navigation, beta planners on the obstacle course" \
+  results/navigation
+[ -n "${REPORT_DIR:-}" ] && exit 0  # the comparison tables live beside their runs
 for terrain in flat rough; do
   if [ -d "results/algorithm_comparison/$terrain" ]; then
     /usr/bin/python3 experiments/comparison_table.py "results/algorithm_comparison/$terrain" > /dev/null

@@ -25,6 +25,7 @@
 # THREADS (1), DPPO (build/dppo).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source experiments/lib.sh
 action="${1:?usage: experiments/weak_robot.sh train|eval NAME}"
 name="${2:?NAME: t45 | v12 | t45s | t45b | t45p | p80 | f80}"
 weak=(--set locomotion.control.torque_limit=45)
@@ -52,12 +53,11 @@ iterations="${ITERATIONS:-1775}"
 # policy it starts at
 restore() {
   [ -f "$run/latest.pt" ] && return 0
-  local from="$kept"
-  [ -f "$kept/latest.pt" ] || from="$start"
-  [ "$from" = "$start" ] && [ "$start_from" = 1 ] && return 0
-  mkdir -p "$run"
-  cp "$from/latest.pt" "$from/config.toml" "$from/metrics.jsonl" "$run/"
-  echo "restored $run from $from"
+  if [ -f "$kept/latest.pt" ]; then
+    restore_run "$run" "$kept"
+  elif [ "$start_from" = 0 ]; then
+    restore_run "$run" "$start"
+  fi
 }
 
 case "$action" in
@@ -67,31 +67,12 @@ case "$action" in
     [ -f "$run/latest.pt" ] || begin=(--start-from "$start/latest.pt")
     $dppo train "${begin[@]}" --out "$run" "${settings[@]}" --set runner.iterations="$iterations" \
       --set runner.save_interval=50 --threads "${THREADS:-1}" ${SEED:+--set seed=$SEED}
-    mkdir -p "$kept"
-    cp "$run/latest.pt" "$kept/latest.pt.tmp" && mv "$kept/latest.pt.tmp" "$kept/latest.pt"
-    cp "$run/config.toml" "$kept/config.toml"
-    python3 experiments/trim_metrics.py "$run/metrics.jsonl" --after "$start_iteration" \
-      > "$kept/metrics.jsonl"
+    keep_run "$run" "$kept" "$start_iteration"
     ;;
   eval)
     restore
-    mkdir -p "$kept/checkpoints"
-    for checkpoint in "$run"/checkpoint_*.pt; do
-      [ -e "$checkpoint" ] || continue
-      it=$(basename "$checkpoint" .pt); it=${it#checkpoint_}
-      out="$kept/checkpoints/step_up_$it.json"
-      [ "$it" -le "$start_iteration" ] || [ -f "$out" ] && continue
-      $dppo stepup --checkpoint "$checkpoint" --heights 0.27,0.41 --betas=-1.5,0,1.5 --trials 40 \
-        --speed 1.2 --out "$out.tmp" && mv "$out.tmp" "$out"
-    done
-    if [ ! "$kept/step_up.json" -nt "$kept/latest.pt" ]; then
-      $dppo stepup --checkpoint "$kept/latest.pt" --trials 40 --speed 1.2 --betas=-1.5,0,1.5 \
-        --heights 0.10,0.15,0.20,0.25,0.27,0.30,0.35,0.40,0.41,0.45,0.50 --out "$kept/step_up.json"
-    fi
-    if [ ! "$kept/course.json" -nt "$kept/latest.pt" ]; then
-      $dppo course --checkpoint "$kept/latest.pt" --trials 40 --betas=-1.5,0,1.5 \
-        --out "$kept/course.json"
-    fi
+    stepup_checkpoints "$dppo" "$run" "$kept" "$start_iteration"
+    final_tables "$dppo" "$kept"
     ;;
   *) echo "usage: experiments/weak_robot.sh train|eval NAME" >&2; exit 2 ;;
 esac

@@ -4,8 +4,9 @@ runs and evaluation tables.
     scripts/report.py PATH... --out DIR [--title TITLE]
 PATH: a run directory (metrics.jsonl), a directory of runs or results (searched two deep), a
 `*.metrics.jsonl` file, or a table written by `dppo eval --out`, `dppo stepup --out`,
-`dppo course --out` or `dppo calibrate --out`. Runs and tables named alike but for a seed suffix (`wang_seed3`) are one
-group: one curve, with a 95% confidence band across its seeds."""
+`dppo course --out`, `dppo calibrate --out` or `dppo navigate --out`. Runs and tables named alike
+but for a seed suffix (`wang_seed3`) are one group: one curve, with a 95% confidence band across
+its seeds."""
 import argparse
 import base64
 import datetime
@@ -15,6 +16,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import report_figures as figures  # noqa: E402
+import report_navigation  # noqa: E402
 from report_inputs import by_group, discover, mean_and_band  # noqa: E402
 
 
@@ -84,6 +86,17 @@ def course_table(tables):
     return "<h2>Obstacle course</h2>%s" % html_table(["policy", "route", "beta"] + columns, lines)
 
 
+def navigation_table(tables):
+    """Per route and planner: the outcomes of the navigation trials."""
+    rows = [(t.group, r) for t in tables if t.kind == "navigation" for r in t.rows]
+    if not rows:
+        return ""
+    columns = ["trials", "reached", "reached_se", "fell", "stopped", "mean_time_s", "time_sd_s"]
+    lines = [[group, r["route"].rsplit("/", 1)[-1], r["planner"]] + [r.get(c, "") for c in columns]
+             for group, r in rows]
+    return "<h2>Navigation</h2>%s" % html_table(["policy", "route", "planner"] + columns, lines)
+
+
 def embed(path):
     with open(path, "rb") as f:
         return "data:image/png;base64," + base64.b64encode(f.read()).decode()
@@ -130,6 +143,8 @@ def main():
         ("critic_probes.png", "The critic at the step against what followed",
          lambda p: figures.critic_probes(tables, p)),
         ("course.png", "Obstacle course", lambda p: figures.course(tables, p)),
+        ("navigation.png", "Navigation: beta along the route",
+         lambda p: report_navigation.navigation(tables, p)),
         ("calibration.png", "Calibration", lambda p: figures.calibration(tables, p)),
         ("value_distributions.png", "Value distributions",
          lambda p: figures.value_distributions(tables, p)),
@@ -146,6 +161,7 @@ def main():
     body.append(risk_summary(tables))
     body.append(step_up_table(tables))
     body.append(course_table(tables))
+    body.append(navigation_table(tables))
     sources = ", ".join(html.escape(p) for p in args.paths)
     page = PAGE.format(title=html.escape(args.title), body="\n".join(body), sources=sources,
                        date=datetime.date.today().isoformat())

@@ -33,18 +33,45 @@ def mean_and_band(values):
     return mean, t95(n) * math.sqrt(var / n)
 
 
+TASK_LINE = re.compile(r"""^task = ["']([^"']*)["']""", re.M)  # older configs: single quotes
+
+
+def task_of(metrics_path):
+    """The task of the run whose metrics these are (its config.toml beside them), or ''."""
+    config = os.path.join(os.path.dirname(metrics_path), "config.toml")
+    try:
+        found = TASK_LINE.search(open(config).read())
+    except OSError:
+        return ""
+    return found.group(1) if found else ""
+
+
 class Run:
-    """One training run: its metrics rows and its group (its name without a seed suffix)."""
+    """One training run: its metrics rows, its task and its group (its name without a seed
+    suffix; with the task beside it where runs of one name train different tasks)."""
 
     def __init__(self, name, metrics_path):
         self.name = name
         self.path = metrics_path
         self.rows = [json.loads(line) for line in open(metrics_path) if line.strip()]
+        self.task = task_of(metrics_path)
         self.group = group_of(name)
 
 
+def separate_tasks(runs):
+    """Runs named alike but of different tasks (risky_bridge_seeds/wang_seed1 and
+    locomotion_rough/wang) are different groups: 'wang (risky_bridge)', 'wang (locomotion_rough)'."""
+    tasks = {}
+    for run in runs:
+        if run.task:
+            tasks.setdefault(run.group, set()).add(run.task)
+    for run in runs:
+        if len(tasks.get(run.group, ())) > 1:
+            run.group = "%s (%s)" % (run.group, run.task or "unknown task")
+
+
 class Table:
-    """One evaluation table: kind is 'risk', 'stepup', 'course' or 'calibration'."""
+    """One evaluation table: kind is 'risk', 'stepup', 'course', 'calibration' or 'navigation'."""
 
     def __init__(self, name, path, kind, rows, distributions=()):
         self.name, self.path, self.kind, self.rows = name, path, kind, rows
@@ -113,6 +140,8 @@ def discover(paths):
             if isinstance(rows, dict) and "rows" in rows and "distributions" in rows:
                 tables.append(Table(name, path, "calibration", rows["rows"],
                                     rows["distributions"]))
+            elif isinstance(rows, dict) and rows.get("rows") and "planner" in rows["rows"][0]:
+                tables.append(Table(name, path, "navigation", rows["rows"]))
             elif table_kind(rows):
                 tables.append(Table(name, path, table_kind(rows), rows))
 
@@ -120,6 +149,7 @@ def discover(paths):
         if not os.path.exists(p):
             raise SystemExit("report: %s: no such file or directory" % p)
         visit(p, 0)
+    separate_tasks(runs)
     return runs, tables
 
 

@@ -37,6 +37,12 @@ add_test(NAME Report.PageLoadsInHeadlessChromium
                  ${CMAKE_CURRENT_BINARY_DIR}/report_test)
 set_tests_properties(Report.PageLoadsInHeadlessChromium PROPERTIES TIMEOUT 300)
 
+# results/report/'s figures are what experiments/report.sh draws from the kept results
+add_test(NAME Report.KeptFiguresAreReproducedByteForByte
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_reproducible.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/report_reproducible)
+set_tests_properties(Report.KeptFiguresAreReproducedByteForByte PROPERTIES TIMEOUT 600)
+
 # the loaders under libFuzzer with AddressSanitizer and UndefinedBehaviorSanitizer (a short run;
 # fuzz/run.sh with its default runs a million inputs per loader)
 add_test(NAME Fuzz.LoadersUnderAsanAndUbsan

@@ -86,9 +86,48 @@ TEST(Cli, TrainsResumesAndEvaluates) {
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_GT(fs::file_size(file), 100u) << format;
   }
+  r = run("export --run " + dir.string() + " --format onnx --out " + (dir / "latest.pt").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("is the checkpoint being exported"), std::string::npos) << r.output;
   r = run("export --run " + dir.string() + " --format runtime --with-critic --out x.bin");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("actor only"), std::string::npos) << r.output;
+
+  // the report of the run: figures and a page
+  const auto report = fresh_dir("train_report");
+  r = run("report " + dir.string() + " --out " + report.string() + " --title tiny");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(report / "index.html"));
+  EXPECT_TRUE(fs::exists(report / "training.png"));
+  r = run("report /nonexistent/run --out " + report.string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("/nonexistent/run"), std::string::npos) << r.output;
+
+  // a key that cannot change an evaluation is refused, naming it
+  r = run("eval --run " + dir.string() + " --episodes 4 --set ppo.learning_rate=1e-3");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("--set ppo.learning_rate: cannot change"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(risky_bridge.*) and env.*"), std::string::npos) << r.output;
+
+  // a numbered checkpoint by iteration, as legged_gym's load_run + checkpoint
+  r = run("eval --run " + dir.string() + " --iteration 3 --episodes 4 --betas=0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("checkpoint_3.pt: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("iteration 3;"), std::string::npos) << r.output;
+  r = run("eval --run " + dir.string() + " --iteration 7 --episodes 4");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("checkpoint_7.pt: not found (the run's numbered checkpoints: 3"),
+            std::string::npos)
+      << r.output;
+  // the run's own config: its sections only (a risky_bridge run holds no locomotion keys)
+  r = run("config --run " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("num_envs = 16"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\n[risky_bridge]\n"), std::string::npos);
+  EXPECT_EQ(r.output.find("\n[locomotion]\n"), std::string::npos);
+  EXPECT_EQ(r.output.find("\n[sac]\n"), std::string::npos);
+  r = run("config --run " + dir.string() + " --all");
+  EXPECT_NE(r.output.find("\n[locomotion]\n"), std::string::npos);
 }
 
 // A fine-tune from another run's checkpoint: its config with the --set changes, its iteration
@@ -291,7 +330,7 @@ TEST(Cli, BadInputGivesClearErrors) {
   std::ofstream(dir / "bad.toml") << "[ppo]\nlearning_rat = 1\n";
   auto r = run("train --config " + (dir / "bad.toml").string() + " --out " + dir.string());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("bad.toml: key 'ppo.learning_rat': unknown key"), std::string::npos)
+  EXPECT_NE(r.output.find("bad.toml:2: key 'ppo.learning_rat': unknown key"), std::string::npos)
       << r.output;
   r = run("train --task walker --out " + dir.string());
   EXPECT_NE(r.output.find("unknown task 'walker'"), std::string::npos) << r.output;
@@ -330,6 +369,56 @@ TEST(Cli, BetasOutsideThePoliciesRangeAreRefused) {
   r = run("stepup --checkpoint " + dppo::testing::flat_checkpoint().string() + " --betas=nan");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("not a finite number"), std::string::npos) << r.output;
+}
+
+TEST(Cli, TrialCommandsCheckTheirInputsBeforeSimulating) {
+  const std::string flat = " --checkpoint " + dppo::testing::flat_checkpoint().string();
+  auto r = run("stepup" + flat + " --heights=-0.1");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("step height -0.1"), std::string::npos) << r.output;
+  r = run("navigate" + flat + " --route /nonexistent/route.toml");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("/nonexistent/route.toml"), std::string::npos) << r.output;
+  r = run("navigate" + flat + " --route " + std::string(DPPO_SOURCE_DIR) +
+          "/configs/routes/course_around.toml --planner fixed:9");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("planner 'fixed:9'"), std::string::npos) << r.output;
+  r = run("stepup" + flat + " --heights 0.1 --trials 1 --duration 0.1 --threads 2");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("iteration 0; "), std::string::npos) << r.output;  // the header
+  EXPECT_NE(r.output.find("refusal: never engaged"), std::string::npos) << r.output;
+}
+
+// SIGTERM during a long table: the cell in progress finishes, the finished rows are printed and
+// kept in OUT.partial (OUT itself is not written), exit code 130.
+TEST(Cli, AStoppedStepUpKeepsItsFinishedRowsAsPartial) {
+  const fs::path dir = dppo::testing::fresh_temp_dir("dppo_cli_partial");
+  fs::create_directories(dir);
+  const std::string out = (dir / "t.json").string(), log = (dir / "log").string();
+  const std::string command =
+      std::string(DPPO_CLI) + " stepup --checkpoint " + dppo::testing::flat_checkpoint().string() +
+      " --heights 0.1,0.15,0.2,0.25,0.3,0.35,0.4,0.45,0.5,0.55 --trials 2 --out " + out;
+  // waits for the header (the handler is in place), then stops the command
+  const auto r = dppo::testing::run_shell(
+      command + " > " + log + " 2>&1 & p=$!; for i in $(seq 600); do grep -q iteration " + log +
+      " && break; sleep 0.1; done; kill -TERM $p; wait $p; echo rc=$?");
+  EXPECT_NE(r.output.find("rc=130"), std::string::npos)
+      << r.output << dppo::testing::read_text(log);
+  EXPECT_FALSE(fs::exists(out));
+  ASSERT_TRUE(fs::exists(out + ".partial")) << dppo::testing::read_text(log);
+  const std::string partial = dppo::testing::read_text(out + ".partial");
+  EXPECT_EQ(partial.front(), '[');
+  const size_t rows = [&] {
+    size_t n = 0;
+    for (size_t at = partial.find("\"step_height\""); at != std::string::npos;
+         at = partial.find("\"step_height\"", at + 1)) {
+      ++n;
+    }
+    return n;
+  }();
+  EXPECT_LT(rows, 50u);  // of 10 heights x 5 betas
+  EXPECT_NE(dppo::testing::read_text(log).find("interrupted after"), std::string::npos);
+  fs::remove_all(dir);
 }
 
 TEST(Cli, UnknownCommandsGetADidYouMeanAndHelpTakesACommand) {

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "dppo/config/config_file.h"
 
@@ -41,7 +42,7 @@ TEST(Config, UnknownKeyNamesFileKeyAndSuggestion) {
 TEST(Config, WrongTypeNamesFileAndKey) {
   TrainConfig c;
   const auto e = error_of([&] { apply_config_text(c, "[ppo]\nepochs = \"five\"\n", "y.toml"); });
-  EXPECT_NE(e.find("y.toml: key 'ppo.epochs': expected an integer"), std::string::npos) << e;
+  EXPECT_NE(e.find("y.toml:2: key 'ppo.epochs': expected an integer"), std::string::npos) << e;
   const auto f = error_of([&] { apply_config_text(c, "[ppo]\nepochs = 2.5\n", "y.toml"); });
   EXPECT_NE(f.find("expected an integer"), std::string::npos) << f;
 }
@@ -49,7 +50,8 @@ TEST(Config, WrongTypeNamesFileAndKey) {
 TEST(Config, OutOfRangeAndBadChoiceNameTheKey) {
   TrainConfig c;
   const auto e = error_of([&] { apply_config_text(c, "[ppo]\ngamma = 1.5\n", "z.toml"); });
-  EXPECT_NE(e.find("z.toml: key 'ppo.gamma': value 1.5 is out of range [0, 1]"), std::string::npos)
+  EXPECT_NE(e.find("z.toml:2: key 'ppo.gamma': value 1.5 is out of range [0, 1]"),
+            std::string::npos)
       << e;
   const auto f = error_of([&] { apply_config_text(c, "[risk]\nmetric = \"wong\"\n", "z.toml"); });
   EXPECT_NE(f.find("key 'risk.metric': 'wong' is not one of"), std::string::npos) << f;
@@ -120,6 +122,41 @@ TEST(Config, TomlRoundTripReproducesTheConfig) {
   EXPECT_DOUBLE_EQ(back.ppo.learning_rate, 1.2345e-4);
 }
 
+TEST(Config, CrossKeyChecksNameTheKey) {
+  TrainConfig c;
+  c.risk.beta_range = {-std::numeric_limits<double>::infinity(), 1.0};
+  EXPECT_NE(error_of([&] { validate(c); }).find("'risk.beta_range'"), std::string::npos);
+  c.risk.beta_range = {};
+  c.env.num_envs = 16, c.runner.steps_per_env = 8, c.ppo.minibatches = 129;
+  EXPECT_NE(
+      error_of([&] { validate(c); }).find("'ppo.minibatches': 129 minibatches of a rollout of 128"),
+      std::string::npos);
+  c.ppo.minibatches = 128;
+  EXPECT_NO_THROW(validate(c));
+  EXPECT_NE(error_of([&] { apply_override(c, "runner.iterations=0"); }).find("out of range [1,"),
+            std::string::npos);
+}
+
+TEST(Config, TomlHoldsTheSectionsTheTaskAndAlgorithmUse) {
+  TrainConfig c;
+  c.task = "locomotion_rough";
+  const std::string used = to_toml(c);
+  EXPECT_NE(used.find("[locomotion]"), std::string::npos);
+  EXPECT_NE(used.find("[ppo]"), std::string::npos);
+  for (const char* other : {"\n[risky_bridge]\n", "\n[pendulum]\n", "\n[sac]\n"}) {
+    EXPECT_EQ(used.find(other), std::string::npos) << other;
+    EXPECT_NE(to_toml(c, TomlSections::kAll).find(other), std::string::npos) << other;
+  }
+  c.task = "pendulum", c.algorithm = AlgorithmKind::kSac;
+  const std::string sac = to_toml(c);
+  EXPECT_NE(sac.find("\n[sac]\n"), std::string::npos);
+  EXPECT_NE(sac.find("\n[pendulum]\n"), std::string::npos);
+  EXPECT_EQ(sac.find("\n[locomotion]\n"), std::string::npos);
+  TrainConfig back;  // what a run's config.toml reads back to
+  apply_config_text(back, sac, "run/config.toml");
+  EXPECT_EQ(to_toml(back, TomlSections::kAll), to_toml(c, TomlSections::kAll));
+}
+
 // toml++'s formatter wrote such a value as a multi-line literal string that did not read back
 // (found by fuzz/config_fuzz.cc)
 TEST(Config, AnyStringValueRoundTrips) {
@@ -134,6 +171,7 @@ TEST(Config, ShippedConfigsAreValid) {
   for (const auto& entry :
        std::filesystem::recursive_directory_iterator(DPPO_SOURCE_DIR "/configs")) {
     if (entry.path().extension() != ".toml") continue;
+    if (entry.path().parent_path().filename() == "routes") continue;  // navigation_test.cc's
     TrainConfig c;
     EXPECT_NO_THROW({
       apply_config_file(c, entry.path().string());

@@ -96,6 +96,38 @@ TEST(Terrain, IsDeterministicAndFollowsLeggedGymsParameters) {
   EXPECT_THROW(parse_terrain_type("lava"), std::invalid_argument);
 }
 
+TEST(Terrain, TallStepWallsAreDrawnPerTileWhateverTheLevel) {
+  TerrainConfig c = small_terrain();
+  c.rows = 6;
+  c.proportions = {0, 0, 0, 0, 0, 0, 0, 0, 0, 1};  // every column tall steps
+  const Terrain t = generate_terrain(c, 5);
+  std::vector<double> walls;
+  for (int row = 0; row < t.rows; ++row) {
+    for (int col = 0; col < t.cols; ++col) {
+      ASSERT_EQ(t.column_types[col], TerrainType::kTallStep);
+      const auto& o = t.origin(row, col);
+      // the pit's shape: a 4 m platform, the wall 2 m from the centre on every side
+      EXPECT_NEAR(t.field.height_at(o[0] - 1.9, o[1]), o[2], 1e-6);
+      EXPECT_NEAR(t.field.height_at(o[0], o[1] + 2.1), 0.0, 1e-6);
+      walls.push_back(-o[2]);
+    }
+  }
+  for (double h : walls) {
+    EXPECT_GE(h, 0.15 - 0.005);
+    EXPECT_LE(h, 0.60 + 0.005);
+  }
+  // independent of the level: the lowest level holds tall walls as well as low ones
+  const auto first_row_end = walls.begin() + t.cols;
+  EXPECT_GT(*std::max_element(walls.begin(), first_row_end) -
+                *std::min_element(walls.begin(), first_row_end),
+            0.1);
+  // without the tenth share nothing of a terrain changes (its draws happen on its tiles only)
+  TerrainConfig eight = small_terrain(), ten = small_terrain();
+  ten.proportions.push_back(0.0);
+  ten.proportions.push_back(0.0);
+  EXPECT_EQ(generate_terrain(eight, 3).field.heights, generate_terrain(ten, 3).field.heights);
+}
+
 TEST(Observation, LayoutScalesAndHeightScan) {
   HeightField f;
   f.nx = f.ny = 41, f.resolution = 0.1, f.x0 = f.y0 = -2.0;
@@ -356,9 +388,8 @@ TEST(LocomotionEnv, SpecsAndEpisodeMetrics) {
 std::shared_ptr<const LocomotionWorld> world_with_contacts(TrainConfig config, int nconmax) {
   config.task = "locomotion_rough";
   config.locomotion.terrain = small_terrain();
-  auto world = make_locomotion_world(config, {true, 0.0}, true);
-  for (auto& model : world->models) model->nconmax = nconmax;
-  return world;
+  config.locomotion.physics.max_contacts = nconmax;  // below the key's range: the test's own
+  return make_locomotion_world(config, {true, 0.0}, true);
 }
 
 // The column of an episode metric, by name.
@@ -375,6 +406,7 @@ long metric_column(const LocomotionWorld& world, const std::string& name) {
 TEST(LocomotionEnv, ContactOverflowIsCountedPerStep) {
   const auto overflow = [&](int nconmax) {
     const auto world = world_with_contacts(TrainConfig{}, nconmax);
+    EXPECT_EQ(world->models[0]->nconmax, nconmax);  // the key reached MuJoCo
     const auto spec = locomotion_spec(*world);
     const long column = metric_column(*world, "contact_overflow");
     LocomotionEnv env(world, 0);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -326,6 +327,35 @@ TEST(PlaySession, WorldOverridesChangeTheSimulatedRobot) {
 }
 
 // Poses written into a robot's MuJoCo state on the course scene, judged as after a policy step.
+TEST(PlaySession, RobotsSteppedOnThreadsMoveAsOnOneAndFollowTheirOwnCommands) {
+  using Commands = std::vector<std::array<double, 3>>;
+  const auto run = [](int threads, const Commands& commands) {
+    SessionOptions options;
+    options.checkpoint = flat_checkpoint();
+    options.robots = 3;
+    options.threads = threads;
+    PlaySession session(options);
+    TeleopState state;
+    state.vx = 1.0;
+    state.commands = commands;
+    while (session.time() < 0.5) session.step(state);
+    std::vector<std::vector<double>> q;
+    for (int r = 0; r < session.robots(); ++r) {
+      q.emplace_back(session.data(r)->qpos, session.data(r)->qpos + 19);
+    }
+    return q;
+  };
+  const Commands own = {{1.0, 0, 0}, {0, 0, 1.0}};  // the third robot: the shared command
+  const auto one = run(1, own);
+  EXPECT_EQ(one, run(2, own));
+  EXPECT_EQ(one, run(0, own));
+  // the same as the shared command where a robot's own equals it, else another motion
+  const auto shared = run(2, {});
+  EXPECT_EQ(one[0], shared[0]);
+  EXPECT_NE(one[1], shared[1]);
+  EXPECT_EQ(one[2], shared[2]);
+}
+
 TEST(Course, JudgesEngagementAndCrossingFromFeetAndBase) {
   SessionOptions options;
   options.checkpoint = flat_checkpoint();

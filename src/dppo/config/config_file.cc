@@ -28,8 +28,11 @@ std::vector<Field> fields(TrainConfig& c) {
   return all;
 }
 
-std::string error_prefix(const std::string& source, const std::string& key) {
-  return source + ": key '" + key + "': ";
+// "FILE:LINE: key 'k': " (the line where the file has it; --set has none)
+std::string error_prefix(const std::string& source, const std::string& key, int line = 0) {
+  std::string prefix = source;
+  if (line > 0 && source != "--set") prefix.append(":").append(std::to_string(line));
+  return prefix.append(": key '").append(key).append("': ");
 }
 
 std::string unknown_key_message(const std::vector<Field>& all, const std::string& key) {
@@ -117,21 +120,11 @@ void apply_table(std::vector<Field>& all, const toml::table& table, const std::s
       apply_table(all, *node.as_table(), key, source);
       continue;
     }
+    const int line = static_cast<int>(node.source().begin.line);
     if (field == all.end()) {
-      throw ConfigError(error_prefix(source, key) + unknown_key_message(all, key));
+      throw ConfigError(error_prefix(source, key, line) + unknown_key_message(all, key));
     }
-    assign(*field, node, error_prefix(source, key));
-  }
-}
-
-toml::table parse(std::string_view text, const std::string& source) {
-  check_toml_text(text, source);
-  try {
-    return toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream message;
-    message << source << ":" << e.source().begin.line << ": invalid TOML: " << e.description();
-    throw ConfigError(message.str());
+    assign(*field, node, error_prefix(source, key, line));
   }
 }
 
@@ -190,7 +183,7 @@ void format_value(std::ostream& out, const FieldRef& ref) {
 
 void apply_config_text(TrainConfig& config, std::string_view text, const std::string& source) {
   auto all = fields(config);
-  apply_table(all, parse(text, source), "", source);
+  apply_table(all, parse_toml(text, source), "", source);
 }
 
 namespace {
@@ -204,7 +197,7 @@ void apply_config_file(TrainConfig& config, const std::filesystem::path& path, i
   } catch (const std::runtime_error& e) {
     throw ConfigError(e.what());
   }
-  toml::table table = parse(text, path.string());
+  toml::table table = parse_toml(text, path.string());
   if (const auto* base = table.get("base")) {
     if (!base->is_string()) {
       throw ConfigError(path.string() + ": key 'base': expected the path of a config file");
@@ -225,13 +218,23 @@ void apply_config_file(TrainConfig& config, const std::string& path) {
 namespace {
 bool is_toml(const std::string& text) {
   try {
-    (void)parse(text, "--set");
+    (void)parse_toml(text, "--set");
     return true;
   } catch (const ConfigError&) {
     return false;
   }
 }
 }  // namespace
+
+void check_world_override(std::string_view assignment, const std::string& task) {
+  const std::string key(assignment.substr(0, assignment.find('=')));
+  const std::string section = key.substr(0, key.find('.'));
+  if (section_use(section, task) == SectionUse::kOwnTask || section == "env") return;
+  throw ConfigError("--set " + key +
+                    ": cannot change the simulated world, and the trained policy is loaded as it "
+                    "is; a command that runs a policy takes the keys of its task's section (" +
+                    own_task_section(task) + ".*) and env.*");
+}
 
 void apply_override(TrainConfig& config, std::string_view assignment) {
   const auto equals = assignment.find('=');
@@ -275,23 +278,38 @@ void validate(const TrainConfig& config) {
   }
   const BetaRange beta = config.risk.range();
   const BetaRange valid = valid_range(metric);
-  if (beta.min > beta.max || beta.min < valid.min || beta.max > valid.max) {
+  if (!std::isfinite(beta.min) || !std::isfinite(beta.max) || beta.min > beta.max ||
+      beta.min < valid.min || beta.max > valid.max) {
     std::ostringstream message;
     message << "config: key 'risk.beta_range': [" << beta.min << ", " << beta.max
             << "] is not a valid range for " << sign_convention(metric);
     throw ConfigError(message.str());
   }
+  const long samples = static_cast<long>(config.env.num_envs) * config.runner.steps_per_env;
+  if (config.algorithm == AlgorithmKind::kPpo && config.ppo.minibatches > samples) {
+    throw ConfigError("config: key 'ppo.minibatches': " + std::to_string(config.ppo.minibatches) +
+                      " minibatches of a rollout of " + std::to_string(samples) +
+                      " samples (env.num_envs x runner.steps_per_env) would leave some empty: at "
+                      "most " +
+                      std::to_string(samples));
+  }
   validate_algorithm(config);
   validate_task_configs(config);
 }
 
-std::string to_toml(const TrainConfig& config) {
+std::string to_toml(const TrainConfig& config, TomlSections sections) {
   TrainConfig copy = config;
   std::ostringstream out;
   std::string section;
+  const bool sac = config.algorithm != AlgorithmKind::kPpo;
+  const auto unused = [&](const std::string& table) {
+    return sections == TomlSections::kUsed &&
+           (section_use(table, config.task) == SectionUse::kOtherTask || (table == "sac" && !sac));
+  };
   for (const auto& f : fields(copy)) {
     const auto dot = f.key.find('.');
     const std::string table = dot == std::string::npos ? "" : f.key.substr(0, dot);
+    if (unused(table)) continue;
     if (table != section) out << "\n[" << table << "]\n", section = table;
     out << "# " << f.doc << "\n" << f.key.substr(dot == std::string::npos ? 0 : dot + 1) << " = ";
     format_value(out, f.ref);

@@ -20,13 +20,21 @@ void apply_config_file(TrainConfig& config, const std::string& path);
 void apply_config_text(TrainConfig& config, std::string_view text, const std::string& source);
 // One `key=value` override (value in TOML syntax; a bare word is taken as a string).
 void apply_override(TrainConfig& config, std::string_view assignment);
+// An override of the world a trained policy of `task` runs in (eval, stepup, play, ...): the
+// task's own section and env.* only, since every other key (ppo.*, policy.*, ...) changes
+// nothing there; throws ConfigError naming the key.
+void check_world_override(std::string_view assignment, const std::string& task);
 // Cross-key checks (for example the beta range against the metric); throws ConfigError.
 void validate(const TrainConfig& config);
 
 // The keys of the core sections (config/core_fields.cc); tasks declare theirs in their folders.
 std::vector<Field> core_fields(TrainConfig& c);
 
-// The whole config as TOML, each key with its description; reads back to the same config.
-std::string to_toml(const TrainConfig& config);
+// The config as TOML, each key with its description; reads back to the same config. By default
+// without the sections its task and algorithm do not use (other tasks', sac under PPO; ppo stays:
+// its gamma is every algorithm's discount in evaluations): a run's config.toml and `dppo config`
+// hold what matters to the run.
+enum class TomlSections { kUsed, kAll };
+std::string to_toml(const TrainConfig& config, TomlSections sections = TomlSections::kUsed);
 
 }  // namespace dppo

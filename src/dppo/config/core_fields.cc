@@ -74,7 +74,7 @@ std::vector<Field> core_fields(TrainConfig& c) {
       {"sac.gradient_steps", &c.sac.gradient_steps, "gradient steps per iteration", 1, 1e6},
       {"sac.learning_starts", &c.sac.learning_starts,
        "transitions of uniform random actions before the first update", 0, 1e9},
-      {"runner.iterations", &c.runner.iterations, "training iterations", 0, 1e9},
+      {"runner.iterations", &c.runner.iterations, "training iterations", 1, 1e9},
       {"runner.steps_per_env", &c.runner.steps_per_env, "rollout length per iteration", 1, 1e6},
       {"runner.save_interval", &c.runner.save_interval, "iterations between numbered checkpoints",
        1, 1e9},

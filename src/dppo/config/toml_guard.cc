@@ -29,4 +29,14 @@ void check_toml_text(std::string_view text, const std::string& source) {
   }
 }
 
+toml::table parse_toml(std::string_view text, const std::string& source) {
+  check_toml_text(text, source);
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(source + ":" + std::to_string(e.source().begin.line) +
+                      ": invalid TOML: " + std::string(e.description()));
+  }
+}
+
 }  // namespace dppo

@@ -6,6 +6,8 @@
 // no key or value needs more (paths in `base` included, with a clear error if not).
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <string>
 #include <string_view>
 
@@ -19,5 +21,9 @@ inline constexpr int kMaxKeyParts = 64;
 // Throws ConfigError "SOURCE:LINE: ..." at the first byte >= 0x80, or at the first line with more
 // than kMaxKeyParts key-part dots.
 void check_toml_text(std::string_view text, const std::string& source);
+
+// check_toml_text, then toml++'s parse; a syntax error is ConfigError "SOURCE:LINE: invalid
+// TOML: ..." (every TOML file dppo reads: configs, timelines, routes).
+toml::table parse_toml(std::string_view text, const std::string& source);
 
 }  // namespace dppo

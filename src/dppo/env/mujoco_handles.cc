@@ -1,6 +1,9 @@
 #include "dppo/env/mujoco_handles.h"
 
+#include <cstdio>
 #include <cstring>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -21,5 +24,32 @@ MjModelPtr load_model_from_string(const std::string& xml, const std::string& nam
   if (!model) throw std::runtime_error(name + ": MuJoCo cannot load the model: " + error);
   return MjModelPtr(model);
 }
+
+namespace {
+
+void on_mujoco_warning(const char* text) {
+  static std::mutex mutex;
+  static std::set<std::string> seen;
+  // MuJoCo's text ends with the simulation time; the kind is what comes before it
+  std::string message(text);
+  const std::string kind = message.substr(0, message.find(" Time = "));
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!seen.insert(kind).second) return;
+  }
+  std::string hint;
+  if (kind.find("nconmax") != std::string::npos) {
+    hint =
+        " (dppo: locomotion.physics.max_contacts sets the contacts per robot; the steps that "
+        "dropped contacts are counted in the episode metric contact_overflow)";
+  } else if (kind.find("njmax") != std::string::npos) {
+    hint = " (dppo: the constraint rows grow with locomotion.physics.max_contacts)";
+  }
+  std::fprintf(stderr, "warning: MuJoCo: %s%s (shown once)\n", message.c_str(), hint.c_str());
+}
+
+}  // namespace
+
+void route_mujoco_warnings() { mju_user_warning = on_mujoco_warning; }
 
 }  // namespace dppo

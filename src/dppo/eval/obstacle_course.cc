@@ -72,7 +72,8 @@ CourseRow run_route(const CourseOptions& options, const CourseRoute& route, doub
       .approach_x = edge - kApproachDistance,
       .probes = {{"1.0 m before", edge - 1.0}, {"0.5 m before", edge - 0.5}, {"edge", edge}},
       .world_overrides = options.world_overrides,
-      .stochastic = options.stochastic};
+      .stochastic = options.stochastic,
+      .threads = options.threads};
   const auto records = run_trials(setup, [&](const RobotView& robot, TrialRecord& record) {
     judge_course_trial(route, robot, record);
   });
@@ -89,9 +90,14 @@ std::vector<CourseRow> course_experiment(const CourseOptions& options) {
     for (const auto& route : course_routes()) routes.push_back(&route);
   }
   const auto betas = trial_betas(options.checkpoint, options.betas, options.allow_extrapolation);
+  const int total = static_cast<int>(routes.size() * betas.size());
   std::vector<CourseRow> rows;
   for (const CourseRoute* route : routes) {
-    for (double beta : betas) rows.push_back(run_route(options, *route, beta));
+    for (double beta : betas) {
+      if (options.progress.stopped()) return rows;
+      rows.push_back(run_route(options, *route, beta));
+      options.progress.done(static_cast<int>(rows.size()), total);
+    }
   }
   return rows;
 }

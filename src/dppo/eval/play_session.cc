@@ -3,10 +3,12 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include "dppo/config/config_file.h"
+#include "dppo/env/thread_pool.h"
 #include "dppo/eval/risk_sweep.h"
 #include "dppo/runner/checkpoint.h"
 
@@ -24,7 +26,11 @@ struct PlaySession::Impl {
   torch::Generator generator = at::make_generator<at::CPUGeneratorImpl>(1);
   int hold_steps = 100;
   double time = 0;
-  Rng rng{1};
+  Rng rng{1};  // resets, in robot order
+  // one per robot for its steps (an evaluation world draws nothing there: no noise, pushes or
+  // new commands), so that robots step in parallel with the same results
+  std::vector<Rng> step_rngs;
+  std::unique_ptr<ThreadPool> pool;
 };
 
 namespace {
@@ -51,7 +57,10 @@ PlaySession::PlaySession(const SessionOptions& options) : impl_(std::make_unique
   auto& s = *impl_;
   s.loaded = load_checked(options.checkpoint);
   TrainConfig config = s.loaded.config;
-  for (const auto& o : options.world_overrides) apply_override(config, o);
+  for (const auto& o : options.world_overrides) {
+    check_world_override(o, config.task);
+    apply_override(config, o);
+  }
   validate(config);
   const bool scanning = config.task == "locomotion_rough";
   s.scene = make_play_scene(options.scene, config.locomotion.terrain, options.seed);
@@ -85,6 +94,9 @@ PlaySession::PlaySession(const SessionOptions& options) : impl_(std::make_unique
   s.rewards.assign(s.starts.size(), 0.0);
   s.hold_steps = std::max(1, static_cast<int>(options.fallen_hold / world->policy_dt));
   s.rng = Rng(options.seed);
+  for (size_t r = 0; r < s.starts.size(); ++r)
+    s.step_rngs.emplace_back(options.seed + 7919 * (r + 1));
+  s.pool = std::make_unique<ThreadPool>(options.threads);
   s.stochastic = options.stochastic;
   s.generator = at::make_generator<at::CPUGeneratorImpl>(options.seed);
   s.info = {options.checkpoint,       config.task,        algorithm_name(config),
@@ -124,7 +136,12 @@ void PlaySession::step(const TeleopState& state) {
   const int n = robots();
   auto obs = torch::empty({n, shape.num_obs});
   for (int r = 0; r < n; ++r) {
-    s.envs[r]->set_command(state.vx, state.vy, state.yaw_rate);
+    if (r < static_cast<int>(state.commands.size())) {
+      const auto& c = state.commands[r];
+      s.envs[r]->set_command(c[0], c[1], c[2]);
+    } else {
+      s.envs[r]->set_command(state.vx, state.vy, state.yaw_rate);
+    }
     if (r < static_cast<int>(state.betas.size())) s.envs[r]->set_beta(state.betas[r]);
     // the env writes the new command into its observation at this step's end (20 ms later)
     s.envs[r]->observe(obs[r].data_ptr<float>());
@@ -133,9 +150,15 @@ void PlaySession::step(const TeleopState& state) {
   const auto actions = (s.stochastic ? s.loaded.policy->sampled_action(normalized, s.generator)
                                      : s.loaded.policy->deterministic_action(normalized))
                            .contiguous();
+  std::vector<Env::StepResult> results(n);
+  s.pool->parallel_for(n, [&](int begin, int end) {
+    for (int r = begin; r < end; ++r) {
+      results[r] = s.envs[r]->step(actions[r].data_ptr<float>(), s.step_rngs[r]);
+    }
+  });
   for (int r = 0; r < n; ++r) {
     auto& env = *s.envs[r];
-    const auto result = env.step(actions[r].data_ptr<float>(), s.rng);
+    const auto& result = results[r];
     s.rewards[r] = result.reward;
     int& lying = s.fallen_steps[r];
     if (lying > 0 && ++lying > s.hold_steps) {
@@ -172,6 +195,19 @@ TeleopState initial_state(const ViewOptions& options, const PolicyInfo& info) {
   state.betas = options.betas;
   if (state.betas.empty()) state.betas = {neutral_beta(info.metric)};
   for (double b : state.betas) check_policy_beta(info.metric, info.beta, b, false);
+  const TeleopLimits limits = teleop_limits(info.beta);
+  const double bounds[] = {limits.max_vx, limits.max_vy, limits.max_yaw_rate};
+  const char* names[] = {"vx", "vy", "yaw rate"};
+  for (int k = 0; k < 3; ++k) {
+    if (!(std::abs(options.command[k]) <= bounds[k])) {
+      std::ostringstream m;
+      m << "--command: " << names[k] << " " << options.command[k] << " is beyond the limit "
+        << bounds[k] << (k < 2 ? " m/s" : " rad/s");
+      throw std::invalid_argument(m.str());
+    }
+  }
+  state.vx = options.command[0], state.vy = options.command[1];
+  state.yaw_rate = options.command[2];
   return state;
 }
 

@@ -3,6 +3,7 @@
 // LibTorch stays inside the .cc file.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,6 +43,9 @@ struct SessionOptions {
   std::vector<std::string> world_overrides;
   // actions drawn as in training instead of the mean (the default; what a deployed robot runs)
   bool stochastic = false;
+  // threads stepping the robots' physics (1: the caller only; 0: every core); the results do not
+  // depend on it
+  int threads = 1;
 };
 
 class PlaySession {
@@ -75,7 +79,8 @@ class PlaySession {
 // What a viewer or a recording shows.
 struct ViewOptions {
   SessionOptions session;
-  std::vector<double> betas;  // one robot per beta; empty: one robot at the neutral beta
+  std::vector<double> betas;        // one robot per beta; empty: one robot at the neutral beta
+  std::array<double, 3> command{};  // the initial (vx, vy, yaw rate) command, within teleop limits
   int width = 1280, height = 720;
   bool overlay = true;
 };

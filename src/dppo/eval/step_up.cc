@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "dppo/util/json.h"
 
@@ -25,7 +27,8 @@ StepUpRow run_height(const StepUpOptions& options, double height, double beta) {
                    // the edge is 1 m past the start, trials start 1-2 m before it
                    .probes = {{"1.0 m before", 0.0}, {"0.5 m before", 0.5}, {"edge", 1.0}},
                    .world_overrides = options.world_overrides,
-                   .stochastic = options.stochastic};
+                   .stochastic = options.stochastic,
+                   .threads = options.threads};
   const auto records = run_trials(setup, [&](const RobotView& robot, TrialRecord& record) {
     const mjModel* m = robot.model;
     const double edge_x = robot.scene_start.x + 1.0;
@@ -41,10 +44,21 @@ StepUpRow run_height(const StepUpOptions& options, double height, double beta) {
 }  // namespace
 
 std::vector<StepUpRow> step_up_experiment(const StepUpOptions& options) {
+  for (double height : options.heights) {
+    if (!(height > 0 && height <= 1.5)) {
+      throw std::invalid_argument("stepup: step height " + std::to_string(height) +
+                                  " m: expected a height in (0, 1.5] m (a step up)");
+    }
+  }
   const auto betas = trial_betas(options.checkpoint, options.betas, options.allow_extrapolation);
+  const int total = static_cast<int>(options.heights.size() * betas.size());
   std::vector<StepUpRow> rows;
   for (double height : options.heights) {
-    for (double beta : betas) rows.push_back(run_height(options, height, beta));
+    for (double beta : betas) {
+      if (options.progress.stopped()) return rows;
+      rows.push_back(run_height(options, height, beta));
+      options.progress.done(static_cast<int>(rows.size()), total);
+    }
   }
   return rows;
 }

@@ -22,6 +22,8 @@ struct StepUpOptions {
   std::vector<std::string> world_overrides;  // SessionOptions::world_overrides
   bool stochastic = false;                   // SessionOptions::stochastic
   bool allow_extrapolation = false;          // betas beyond the trained range (trial_betas)
+  int threads = 1;                           // SessionOptions::threads
+  CellProgress progress;                     // per height / route x beta
 };
 
 struct StepUpRow {

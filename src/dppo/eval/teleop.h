@@ -39,6 +39,8 @@ TeleopLimits teleop_limits(BetaRange beta);
 
 struct TeleopState {
   double vx = 0, vy = 0, yaw_rate = 0;
+  // per robot (vx, vy, yaw rate), e.g. from a waypoint follower; empty: every robot the above
+  std::vector<std::array<double, 3>> commands;
   std::vector<double> betas;  // one per robot
   int selected = -1;          // robot the beta keys change and the overlay shows; -1 = all
   bool paused = false, follow = true, overlay = true, quit = false;

@@ -4,10 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "dppo/config/config_file.h"
+#include "dppo/config/toml_guard.h"
+#include "dppo/util/files.h"
 
 namespace dppo {
 
@@ -66,13 +67,7 @@ TimelineEvent parse_event(const Timeline& timeline, const toml::table& table, in
 }  // namespace
 
 Timeline parse_timeline(const std::string& text, const std::string& source) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    throw ConfigError(source + ":" + std::to_string(e.source().begin.line) +
-                      ": invalid TOML: " + std::string(e.description()));
-  }
+  const toml::table root = parse_toml(text, source);
   Timeline timeline;
   timeline.source = source;
   for (const auto& [key, node] : root) {
@@ -103,11 +98,7 @@ Timeline parse_timeline(const std::string& text, const std::string& source) {
 }
 
 Timeline load_timeline(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw ConfigError(path + ": cannot open the timeline file");
-  std::stringstream text;
-  text << file.rdbuf();
-  return parse_timeline(text.str(), path);
+  return parse_timeline(read_regular_file(path, kMaxConfigBytes), path);
 }
 
 void check_timeline(const Timeline& timeline, int robots, const TeleopLimits& limits) {

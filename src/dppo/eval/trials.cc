@@ -81,6 +81,7 @@ std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher&
   options.start_offsets = setup.offsets;
   options.world_overrides = setup.world_overrides;
   options.stochastic = setup.stochastic;
+  options.threads = setup.threads;
   PlaySession session(options);
   std::vector<int> feet;
   for (const char* name : {"LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"}) {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "dppo/eval/cells.h"
 #include "dppo/eval/critic_probes.h"
 #include "dppo/eval/play_session.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
@@ -64,6 +65,7 @@ struct TrialSetup {
   std::vector<std::pair<std::string, double>> probes;
   std::vector<std::string> world_overrides;  // SessionOptions::world_overrides
   bool stochastic = false;                   // SessionOptions::stochastic
+  int threads = 1;                           // SessionOptions::threads
 };
 
 // How far before an obstacle's edge trials read the critic (TrialSetup::approach_x): the front

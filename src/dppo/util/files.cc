@@ -4,12 +4,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <boost/crc.hpp>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace dppo {
 
@@ -48,11 +50,12 @@ uint32_t crc32c(const void* data, size_t size) {
 }
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& bytes) {
-  // a fixed name: a temporary file a kill left behind is reused and renamed by the next write of
-  // the same file (one writer per file; training holds a lock on its run directory)
+  // a name of this process and write: two processes writing the same file (two evaluations
+  // given one --out) each rename a whole file of their own, the last one wins
+  static std::atomic<unsigned> writes{0};
   auto temporary = path;
-  temporary += ".tmp";
-  const int fd = open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  temporary += ".tmp." + std::to_string(getpid()) + "." + std::to_string(writes++);
+  const int fd = open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) throw failure(path, std::string("cannot write: ") + std::strerror(errno));
   size_t written = 0;
   while (written < bytes.size()) {

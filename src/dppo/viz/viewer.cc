@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "dppo/eval/timeline.h"
 #include "dppo/viz/renderer.h"
 
 namespace dppo::viz {
@@ -145,6 +146,11 @@ void run_viewer(const PlayOptions& options) {
   WindowState s;
   s.teleop = initial_state(options.view, session.info());
   s.limits = teleop_limits(session.info().beta);
+  Timeline timeline;  // none: no events
+  if (!options.timeline.empty()) {
+    timeline = load_timeline(options.timeline);
+    check_timeline(timeline, session.robots(), s.limits);
+  }
   GLFWwindow* window = open_window(options.view, "dppo play: " + session.info().checkpoint);
   {
     Renderer renderer(session.model(), 1, 1);
@@ -166,6 +172,9 @@ void run_viewer(const PlayOptions& options) {
       if (s.teleop.reset_requested) session.reset(), s.teleop.reset_requested = false;
       lag = s.teleop.paused ? 0 : std::min(lag + dt, 0.2);  // never more than 10 steps behind
       while (lag >= session.policy_dt()) {
+        const double t = session.time();
+        s.teleop = apply_events(timeline, t, t + session.policy_dt(), s.teleop);
+        if (s.teleop.reset_requested) session.reset(), s.teleop.reset_requested = false;
         session.step(s.teleop);
         lag -= session.policy_dt();
       }

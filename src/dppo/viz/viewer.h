@@ -1,6 +1,8 @@
 // `dppo play`: a window (GLFW) on a play session, driven live by keyboard, mouse and gamepad.
 #pragma once
 
+#include <string>
+
 #include "dppo/eval/play_session.h"
 
 namespace dppo::viz {
@@ -8,6 +10,7 @@ namespace dppo::viz {
 struct PlayOptions {
   ViewOptions view;
   double quit_after = 0;  // s of simulated time after which the window closes (0: never)
+  std::string timeline;   // a timeline file (eval/timeline.h) applied as simulated time passes
 };
 
 // Runs until the window closes; throws std::runtime_error when no window can be opened.

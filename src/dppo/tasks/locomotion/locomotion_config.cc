@@ -46,12 +46,14 @@ std::vector<Field> locomotion_fields(LocomotionConfig& c) {
        100},
       {"locomotion.terrain.proportions", &t.proportions,
        "shares of smooth_slope, rough_slope, stairs_up, stairs_down, discrete, stepping_stones, "
-       "gaps, pit[, flat]",
+       "gaps, pit[, flat[, tall_step]]",
        0, 1e6},
       {"locomotion.terrain.type", &t.type,
        "one type for every column (overrides proportions); '' = proportions", -kInf, kInf,
        terrain_type_choices()},
       {"locomotion.terrain.step_height", &t.step_height, "m, height of the 'step' type", -2, 2},
+      {"locomotion.terrain.tall_step_heights", &t.tall_step_heights,
+       "m, [min, max] wall height of the 'tall_step' type, drawn per tile", 0, 2},
       {"locomotion.terrain.curriculum", &t.curriculum, "move robots between levels by distance"},
       {"locomotion.terrain.max_init_level", &t.max_init_level, "robots start on levels 0..this", 0,
        1000},
@@ -88,6 +90,8 @@ std::vector<Field> locomotion_fields(LocomotionConfig& c) {
       {"locomotion.physics.tolerance", &ph.tolerance, "solver tolerance", 0, 1},
       {"locomotion.physics.impratio", &ph.impratio, "frictional / normal constraint impedance",
        1e-3, 1e6},
+      {"locomotion.physics.max_contacts", &ph.max_contacts,
+       "contacts per robot and step (MuJoCo's nconmax); beyond it contacts are dropped", 8, 10000},
       {"locomotion.physics.friction",
        &ph.friction,
        "contacts with friction: all | feet (thigh, shank and base contacts frictionless)",
@@ -170,16 +174,17 @@ void validate_locomotion(const LocomotionConfig& c) {
   check_range_pair(c.commands.lin_vel_x, "locomotion.commands.lin_vel_x");
   check_range_pair(c.commands.lin_vel_y, "locomotion.commands.lin_vel_y");
   check_range_pair(c.commands.heading, "locomotion.commands.heading");
+  check_range_pair(c.terrain.tall_step_heights, "locomotion.terrain.tall_step_heights");
   check_range_pair(c.domain_rand.friction, "locomotion.domain_rand.friction");
   check_range_pair(c.domain_rand.added_mass, "locomotion.domain_rand.added_mass");
   double total = 0;
   for (double p : c.terrain.proportions) total += p;
   const size_t shares = c.terrain.proportions.size();
-  if (shares < kNumProportionTypes - 1 || shares > kNumProportionTypes || total <= 0) {
+  if (shares < kNumProportionTypes - 2 || shares > kNumProportionTypes || total <= 0) {
     throw ConfigError(
-        "config: key 'locomotion.terrain.proportions': expected 8 or 9 non-negative shares "
+        "config: key 'locomotion.terrain.proportions': expected 8 to 10 non-negative shares "
         "(smooth_slope, rough_slope, stairs_up, stairs_down, discrete, stepping_stones, gaps, pit"
-        "[, flat]) with a positive sum");
+        "[, flat[, tall_step]]) with a positive sum");
   }
   if (c.control.actuator == "network" && c.control.actuator_network.empty()) {
     throw ConfigError(

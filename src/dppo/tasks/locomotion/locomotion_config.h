@@ -29,12 +29,16 @@ struct TerrainConfig {
   // 41 cm) and barrier (55 cm): legged_gym's stairs stop at 21 cm and its obstacles at 23 cm, so a
   // critic trained only on them has never seen a fall from a tall step. Of 20 columns: 2 smooth
   // slopes (one rising, one falling, as legged_gym), 2 rough slopes, 5 stairs up, 4 stairs down,
-  // 3 discrete, 2 gaps, 2 pits.
+  // 3 discrete, 2 gaps, 2 pits. An optional tenth share: tall steps (the critic issue's
+  // training change, configs/rough/*tall_steps*).
   std::vector<double> proportions = {0.1, 0.1, 0.25, 0.2, 0.15, 0.0, 0.1, 0.1, 0.0};
   std::string type;           // if set, every column has this type (e.g. stairs_up, step)
   double step_height = 0.27;  // m, height of the single step of type "step"
-  bool curriculum = true;     // move robots between levels by distance walked
-  int max_init_level = 5;     // robots start on levels [0, max_init_level]
+  // m, range of the wall heights of type "tall_step", drawn per tile: the step-up test's 27 and
+  // 41 cm, the course's 55 cm barrier
+  std::vector<double> tall_step_heights = {0.15, 0.60};
+  bool curriculum = true;  // move robots between levels by distance walked
+  int max_init_level = 5;  // robots start on levels [0, max_init_level]
 };
 
 struct ControlConfig {
@@ -63,6 +67,9 @@ struct PhysicsConfig {
   // all: every robot-terrain contact has friction (condim 3); feet: thigh, shank and base
   // contacts are frictionless (condim 1), feet keep condim 3
   std::string friction = "all";
+  // contacts a robot's step can hold (MuJoCo's nconmax; the model file's 40): contacts beyond it
+  // are dropped, and the steps where that happened are counted (episode metric contact_overflow)
+  int max_contacts = 40;
 };
 
 struct CommandsConfig {

@@ -108,8 +108,11 @@ void apply_physics(mjModel* m, const RobotIndex& index, const PhysicsConfig& phy
   m->opt.tolerance = physics.tolerance;
   m->opt.impratio = physics.impratio;
   // constraint rows: a pyramidal cone has 2 (condim - 1) per contact where the elliptic has
-  // condim, so the same contacts need more room (MuJoCo sizes mjData from njmax)
-  if (m->opt.cone == mjCONE_PYRAMIDAL) m->njmax = std::max(m->njmax, 4 * m->nconmax + 24);
+  // condim, so the same contacts need more room (MuJoCo sizes mjData from nconmax and njmax)
+  m->nconmax = physics.max_contacts;
+  const int rows_per_contact = m->opt.cone == mjCONE_PYRAMIDAL ? 4 : 3;
+  m->njmax = std::max(m->njmax, rows_per_contact * m->nconmax + 24);
+  route_mujoco_warnings();
   if (physics.friction == "feet") {
     // a pair's condim is the larger of its geoms': condim 1 everywhere but the feet
     for (int g = 0; g < m->ngeom; ++g) {

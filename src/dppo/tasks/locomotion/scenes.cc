@@ -4,22 +4,15 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "dppo/util/parse_number.h"
+
 namespace dppo {
 
 namespace {
 
 double parse_number(const std::string& text, const std::string& spec) {
-  size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || !std::isfinite(value)) {
-    throw std::invalid_argument("scene '" + spec + "': '" + text + "' is not a number");
-  }
-  return value;
+  if (const auto value = parse_finite_number(text)) return *value;
+  throw std::invalid_argument("scene '" + spec + "': '" + text + "' is not a number");
 }
 
 // The course's height profile along x (m); the barrier spans |y| < 2 m only, so that a robot

@@ -11,9 +11,9 @@ namespace {
 
 using Rng64 = std::mt19937_64;
 
-const char* const kTypeNames[] = {
-    "smooth_slope",    "rough_slope", "stairs_up", "stairs_down", "discrete",
-    "stepping_stones", "gaps",        "pit",       "flat",        "step"};
+const char* const kTypeNames[] = {"smooth_slope", "rough_slope",     "stairs_up", "stairs_down",
+                                  "discrete",     "stepping_stones", "gaps",      "pit",
+                                  "flat",         "tall_step",       "step"};
 
 // One tile being drawn: heights at samples (i, j), positions relative to the tile centre.
 struct Tile {
@@ -146,6 +146,13 @@ void draw_tile(Tile& t, TerrainType type, bool inverted, double difficulty, cons
       return pit(t, 1.0 * d, c.platform_size + 1);
     case TerrainType::kFlat:
       return;
+    case TerrainType::kTallStep: {
+      // the pit's shape (a 4 m platform, 2 m of run-up from the centre), not its depth: the
+      // height is independent of the level, so every robot meets tall steps, not only those the
+      // distance curriculum has promoted
+      std::uniform_real_distribution<double> height(c.tall_step_heights[0], c.tall_step_heights[1]);
+      return pit(t, height(rng), c.platform_size + 1);
+    }
     case TerrainType::kStep:
       return single_step(t, c.step_height);
   }

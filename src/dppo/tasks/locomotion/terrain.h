@@ -23,9 +23,12 @@ enum class TerrainType {
   kGaps,
   kPit,  // legged_gym's pit: the centre platform sunk by 1.0 x difficulty, climbed out of
   kFlat,
+  // a wall to climb whichever way the robot walks, of a height drawn per tile from
+  // TerrainConfig::tall_step_heights whatever the level: the step-up test's situation in training
+  kTallStep,
   kStep,  // a single step of TerrainConfig::step_height (the step-up experiment)
 };
-constexpr int kNumProportionTypes = 9;  // every type but kStep is chosen by proportion
+constexpr int kNumProportionTypes = 10;  // every type but kStep is chosen by proportion
 std::string terrain_type_name(TerrainType type);
 TerrainType parse_terrain_type(const std::string& name);  // throws std::invalid_argument
 

@@ -1,0 +1,35 @@
+"""scripts/report.py's grouping: the seeds of one experiment make one group, runs of another task
+under the same name do not join it."""
+import json
+import pathlib
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "scripts"))
+import report_inputs  # noqa: E402
+
+
+def write_run(directory, task, returns, quote='"'):
+    directory.mkdir(parents=True)
+    (directory / "config.toml").write_text("task = %s%s%s\nseed = 1\n" % (quote, task, quote))
+    (directory / "metrics.jsonl").write_text(
+        "".join(json.dumps({"iteration": k + 1, "mean_return": r}) + "\n"
+                for k, r in enumerate(returns)))
+
+
+def test_runs_of_one_name_and_two_tasks_are_two_groups(tmp_path):
+    for seed in (1, 2):
+        write_run(tmp_path / "risky_bridge_seeds" / ("wang_seed%d" % seed), "risky_bridge", [1, 2])
+    write_run(tmp_path / "locomotion_rough" / "wang", "locomotion_rough", [5, 6])
+    runs, _ = report_inputs.discover([str(tmp_path / "risky_bridge_seeds"),
+                                      str(tmp_path / "locomotion_rough")])
+    groups = report_inputs.by_group(runs)
+    assert sorted(groups) == ["wang (locomotion_rough)", "wang (risky_bridge)"]
+    assert len(groups["wang (risky_bridge)"]) == 2
+
+
+def test_seeds_of_one_task_stay_one_group(tmp_path):
+    for seed in (1, 2, 3):  # older configs quote with ' (toml++ 3.3's writer)
+        write_run(tmp_path / ("wang_seed%d" % seed), "risky_bridge", [1, 2], "'" if seed == 2 else '"')
+    runs, _ = report_inputs.discover([str(tmp_path)])
+    assert list(report_inputs.by_group(runs)) == ["wang"]
