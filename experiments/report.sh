@@ -61,7 +61,7 @@ report "$root/experiment_b" "dppo: experiment B, the DPPO family at N = 200 quan
 report "$root/experiment_b_n100" "dppo: experiment B, the DPPO family at N = 100 quantiles" \
   "$rough"/{dppo_wang_n100,dppo_wang_qh_n100,dppo_wang_srl_n100,dppo_wang_1step_n100,dppo_cvar_n100,dppo_wang_raw_obs}
 report "$root/critic_training" "dppo: the critic issue's training changes, fine-tuned on three seeds" \
-  results/critic_training
+  results/critic_calibration/alive2_1575/step_up.json results/critic_training/tall_steps
 report "$root/navigation" "dppo: risk-aware navigation, beta planners on the obstacle course" \
   results/navigation
 [ -n "${REPORT_DIR:-}" ] && exit 0  # the comparison tables live beside their runs

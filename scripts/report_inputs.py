@@ -132,7 +132,8 @@ def discover(paths):
             name = os.path.basename(path)[:-len(".json")]
             base, sampled = (name[:-len("_sampled")], "_sampled") if name.endswith("_sampled") \
                 else (name, "")
-            folder = os.path.basename(os.path.dirname(os.path.abspath(path)))
+            # the folder's name, or for a folder named by its seed (tall_steps/seed1) both
+            folder = run_name(os.path.dirname(os.path.abspath(path)))
             if base in GENERIC_TABLE_NAMES:  # results/locomotion_rough/wang/risk_table.json: wang
                 name = folder + sampled
             elif name.startswith("calibrate_"):  # critic_calibration/NAME/calibrate_pit: NAME_pit
