@@ -62,6 +62,13 @@ void add_navigate_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 void add_report_command(CLI::App& app);
 
+// Catches SIGINT and SIGTERM: the first sets the returned flag (the command finishes what it is
+// doing and keeps it), the second has the default action (ends the process at once).
+const std::atomic<bool>* stop_on_signals();
+
+// "PATH: ALGORITHM on TASK, iteration N; SIGN CONVENTION": the header of an evaluation's table.
+std::string policy_header(const std::string& path, const LoadedPolicy& loaded);
+
 // A command's callback: runs body; an exception becomes one "error: ..." line and exit code 1,
 // a nonzero result that exit code (both through CLI::RuntimeError).
 void run_command(const std::function<int()>& body);

@@ -1,12 +1,14 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <vector>
 
 #include "commands.h"
 #include "dppo/config/config_file.h"
+#include "dppo/eval/risk_sweep.h"
 #include "dppo/tasks/registry.h"
 #include "dppo/util/threads.h"
 
@@ -81,6 +83,30 @@ void add_world_overrides(CLI::App& command, std::vector<std::string>& overrides)
                   "override a key of the checkpoint's config for the simulated world, e.g. --set "
                   "locomotion.control.torque_limit=60 (the policy is unchanged)")
       ->take_all();
+}
+
+namespace {
+
+std::atomic<bool> g_stop_requested{false};
+
+void on_stop_signal(int) {
+  g_stop_requested = true;
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+}  // namespace
+
+const std::atomic<bool>* stop_on_signals() {
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  return &g_stop_requested;
+}
+
+std::string policy_header(const std::string& path, const LoadedPolicy& loaded) {
+  return path + ": " + algorithm_name(loaded.config) + " on " + loaded.config.task +
+         ", iteration " + std::to_string(loaded.state.iteration) + "; " +
+         sign_convention(loaded.config.risk.metric);
 }
 
 void add_threads_option(CLI::App& command, int& threads) {

@@ -33,9 +33,7 @@ int run_eval(const EvalArgs& args) {
   for (double b : betas) {
     check_policy_beta(metric, loaded.config.risk.range(), b, args.allow_extrapolation);
   }
-  std::cout << path.string() << ": " << algorithm_name(loaded.config) << " on "
-            << loaded.config.task << ", iteration " << loaded.state.iteration << "; "
-            << sign_convention(metric) << "\n";
+  std::cout << policy_header(path.string(), loaded) << "\n";
   const auto rows = risk_sweep(loaded, betas, args.episodes, args.seed, args.stochastic);
   std::cout << format_table(rows);
   if (!args.out.empty()) write_file_atomically(args.out, to_json(rows));

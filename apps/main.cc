@@ -43,8 +43,9 @@ bool rewrite_command(const CLI::App& app, std::vector<std::string>& args) {
 }  // namespace
 
 // SIGINT and SIGTERM keep their default action (end the process at once) in every command but
-// `train`, which finishes its step and keeps its last checkpoint: what the others write is
-// written atomically, so ending them mid-way loses nothing.
+// `train` (finishes its step, keeps its last checkpoint) and stepup, course and navigate (finish
+// the cell in progress, keep the finished rows as OUT.partial): what the others write is written
+// atomically, so ending them mid-way loses nothing.
 int main(int argc, char** argv) {
   dppo::ensure_openblas_coretype(argv);
   dppo::keep_freed_memory_for_reuse();

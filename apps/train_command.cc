@@ -21,16 +21,6 @@ namespace dppo::cli {
 
 namespace {
 
-std::atomic<bool> g_stop_requested{false};
-
-void on_signal(int) {
-  // first Ctrl-C / SIGTERM: finish the current step and exit with the last checkpoint; second:
-  // the default action
-  g_stop_requested = true;
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-}
-
 struct TrainArgs {
   ConfigOptions config;
   std::string out;
@@ -89,8 +79,8 @@ TrainConfig agree_on_config(Collective& collective, const TrainConfig& own, bool
 int run_train(const TrainArgs& args) {
   if (args.nproc > 1) return launch_local_ranks(args.nproc);
   const std::filesystem::path dir(args.out);
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  // first Ctrl-C / SIGTERM: finish the current step and exit with the last checkpoint
+  const std::atomic<bool>* stop = stop_on_signals();
   const auto collective = std::make_shared<Collective>(
       world_from_environment(),
       std::chrono::milliseconds(static_cast<int64_t>(args.timeout_s * 1000)));
@@ -123,8 +113,7 @@ int run_train(const TrainArgs& args) {
     if (!collective->alone()) std::cout << " on " << collective->size() << " ranks";
     std::cout << "\n";
   }
-  const TrainOptions options{dir,    args.resume, &g_stop_requested,
-                             leader, collective,  args.start_from};
+  const TrainOptions options{dir, args.resume, stop, leader, collective, args.start_from};
   const TrainResult result = train(config, options);
   if (!collective->alone()) {
     std::printf("rank %d: %lld iterations, parameters fingerprint %016llx\n", collective->rank(),

@@ -2,10 +2,8 @@
 // policy (the paper's step-up experiment and obstacle course, and routes with a beta planner).
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -20,16 +18,6 @@
 namespace dppo::cli {
 
 namespace {
-
-std::atomic<bool> g_stop_cells{false};
-
-void on_stop_signal(int) {
-  // first Ctrl-C / SIGTERM: finish the cell in progress and keep the finished rows; second: the
-  // default action
-  g_stop_cells = true;
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-}
 
 std::string duration_text(double seconds) {
   char text[32];
@@ -49,10 +37,8 @@ struct CellCount {
 
 // The stop request on Ctrl-C / SIGTERM and, on a terminal, a progress line (cells done, ETA).
 CellProgress cell_progress(const std::shared_ptr<CellCount>& count) {
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
   CellProgress progress;
-  progress.stop = &g_stop_cells;
+  progress.stop = stop_on_signals();  // the cell in progress finishes, no other starts
   const bool terminal = isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();
   progress.on_done = [count, terminal, start](int done, int total) {
@@ -65,16 +51,6 @@ CellProgress cell_progress(const std::shared_ptr<CellCount>& count) {
                  duration_text(elapsed / done * (total - done)).c_str(), done == total ? "\n" : "");
   };
   return progress;
-}
-
-// The header of a trial table: the checkpoint, its iteration, the sign convention and what the
-// columns count.
-void print_trial_header(const std::string& checkpoint, const std::string& legend) {
-  const LoadedPolicy loaded = load_policy(checkpoint);
-  std::cout << checkpoint << ": " << algorithm_name(loaded.config) << " on " << loaded.config.task
-            << ", iteration " << loaded.state.iteration << "; "
-            << sign_convention(loaded.config.risk.metric) << "\n"
-            << legend << std::endl;  // flushed: a watcher of the output knows the trials began
 }
 
 constexpr const char* kTrialLegend =
@@ -96,6 +72,19 @@ int keep_rows(const CellCount& count, const std::string& table, const std::strin
             << " cells: the finished rows are above" << (out.empty() ? "" : " and in " + file)
             << "\n";
   return 130;
+}
+
+// What stepup, course and navigate do: the header (the policy and the legend, flushed so that a
+// watcher of the output knows the trials began), the cells with progress and a stop, the rows.
+template <typename Options, typename Experiment, typename Format, typename ToJson>
+int run_cells(Options options, const std::string& checkpoint, const std::string& legend,
+              const std::string& out, Experiment experiment, Format format, ToJson to_json) {
+  options.checkpoint = checkpoint;
+  const auto count = std::make_shared<CellCount>();
+  options.progress = cell_progress(count);
+  std::cout << policy_header(checkpoint, load_policy(checkpoint)) << "\n" << legend << std::endl;
+  const auto rows = experiment(options);
+  return keep_rows(*count, format(rows), to_json(rows), out);
 }
 
 // The options both commands share, written into `betas`, `trials`, `speed`, `seed` and `out`.
@@ -140,13 +129,8 @@ void add_step_up_command(CLI::App& app) {
   add_trial_options(*command, *options, *out);
   command->callback([source, options, out] {
     run_command([&] {
-      StepUpOptions o = *options;
-      o.checkpoint = source->path();
-      const auto count = std::make_shared<CellCount>();
-      o.progress = cell_progress(count);
-      print_trial_header(o.checkpoint, kTrialLegend);
-      const auto rows = step_up_experiment(o);
-      return keep_rows(*count, format_step_up(rows), step_up_json(rows), *out);
+      return run_cells(*options, source->path(), kTrialLegend, *out, step_up_experiment,
+                       format_step_up, step_up_json);
     });
   });
 }
@@ -166,13 +150,8 @@ void add_course_command(CLI::App& app) {
   add_trial_options(*command, *options, *out);
   command->callback([source, options, out] {
     run_command([&] {
-      CourseOptions o = *options;
-      o.checkpoint = source->path();
-      const auto count = std::make_shared<CellCount>();
-      o.progress = cell_progress(count);
-      print_trial_header(o.checkpoint, kTrialLegend);
-      const auto rows = course_experiment(o);
-      return keep_rows(*count, format_course(rows), course_json(rows), *out);
+      return run_cells(*options, source->path(), kTrialLegend, *out, course_experiment,
+                       format_course, course_json);
     });
   });
 }
@@ -208,16 +187,14 @@ void add_navigate_command(CLI::App& app) {
   add_world_overrides(*command, options->world_overrides);
   command->callback([source, options, out] {
     run_command([&] {
-      NavigationOptions o = *options;
-      o.checkpoint = source->path();
-      const auto count = std::make_shared<CellCount>();
-      o.progress = cell_progress(count);
-      print_trial_header(o.checkpoint,
-                         "reached: at the goal within the time limit, no fall (+-se: binomial "
-                         "standard error); stopped: neither reached nor fell (a refusal on the "
-                         "segment named); time: s to the goal over those that reached it");
-      const auto rows = navigation_experiment(o);
-      return keep_rows(*count, format_navigation(rows), navigation_json(rows, o.checkpoint), *out);
+      const std::string checkpoint = source->path();
+      return run_cells(
+          *options, checkpoint,
+          "reached: at the goal within the time limit, no fall (+-se: binomial standard error); "
+          "stopped: neither reached nor fell (a refusal on the segment named); time: s to the "
+          "goal over those that reached it",
+          *out, navigation_experiment, format_navigation,
+          [&](const auto& rows) { return navigation_json(rows, checkpoint); });
     });
   });
 }

@@ -106,7 +106,7 @@ speed = 1.2
   EXPECT_EQ(r.segments[1].name, "segment 2");
   EXPECT_DOUBLE_EQ(r.segments[1].speed, 1.2);
   EXPECT_FALSE(r.segments[1].beta);
-  EXPECT_DOUBLE_EQ(r.length(*r.start), 4.5 + 3.0);
+  EXPECT_EQ(r.segment_ends(*r.start), (std::vector<double>{4.5, 4.5 + 3.0}));
   EXPECT_DOUBLE_EQ(default_time_limit(r, *r.start), 2 * (4.5 / 0.8 + 3.0 / 1.2) + 10);
 }
 

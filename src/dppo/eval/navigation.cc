@@ -133,12 +133,8 @@ NavigationRow summarise(const PreparedRoute& p, const std::string& planner,
     profile.tail[b] = count ? profile.tail[b] / count : std::nan("");
   }
   row.profile = std::move(profile);
-  Point2 at = p.start;
-  double s = 0;
-  for (const auto& segment : p.route.segments) {
-    s += std::hypot(segment.to.x - at.x, segment.to.y - at.y), at = segment.to;
-    row.segment_names.push_back(segment.name), row.segment_ends.push_back(s);
-  }
+  for (const auto& segment : p.route.segments) row.segment_names.push_back(segment.name);
+  row.segment_ends = p.route.segment_ends(p.start);
   return row;
 }
 

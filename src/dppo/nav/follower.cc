@@ -9,14 +9,12 @@ namespace dppo {
 WaypointFollower::WaypointFollower(const Route& route, const Point2& start, FollowerConfig config)
     : config_(config) {
   points_.push_back(start);
-  double s = 0;
+  begins_.push_back(0.0);
   for (const auto& segment : route.segments) {
-    begins_.push_back(s);
-    s += std::hypot(segment.to.x - points_.back().x, segment.to.y - points_.back().y);
     points_.push_back(segment.to);
     speeds_.push_back(segment.speed);
   }
-  begins_.push_back(s);  // the route's end
+  for (double end : route.segment_ends(start)) begins_.push_back(end);  // the last: the end
 }
 
 Point2 WaypointFollower::point_along(double s) const {

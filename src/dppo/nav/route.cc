@@ -66,14 +66,14 @@ RouteSegment parse_segment(const Reader& in, const toml::table& table, int index
 
 }  // namespace
 
-double Route::length(const Point2& from) const {
-  double total = 0;
+std::vector<double> Route::segment_ends(const Point2& from) const {
+  std::vector<double> ends;
   Point2 at = from;
   for (const auto& s : segments) {
-    total += std::hypot(s.to.x - at.x, s.to.y - at.y);
+    ends.push_back((ends.empty() ? 0.0 : ends.back()) + std::hypot(s.to.x - at.x, s.to.y - at.y));
     at = s.to;
   }
-  return total;
+  return ends;
 }
 
 Route parse_route(const std::string& text, const std::string& source) {
@@ -147,11 +147,10 @@ void check_route_extent(const Route& route, const Point2& start, double x0, doub
 }
 
 double default_time_limit(const Route& route, const Point2& start) {
+  const auto ends = route.segment_ends(start);
   double seconds = 0;
-  Point2 at = start;
-  for (const auto& s : route.segments) {
-    seconds += std::hypot(s.to.x - at.x, s.to.y - at.y) / s.speed;
-    at = s.to;
+  for (size_t k = 0; k < ends.size(); ++k) {
+    seconds += (ends[k] - (k ? ends[k - 1] : 0.0)) / route.segments[k].speed;
   }
   return 2 * seconds + 10.0;
 }

@@ -38,7 +38,8 @@ struct Route {
   double time_limit = 0;        // s; 0: derived (default_time_limit)
   std::vector<RouteSegment> segments;
 
-  double length(const Point2& from) const;  // m along the segments from `from`
+  // m along the route from `from` to the end of each segment
+  std::vector<double> segment_ends(const Point2& from) const;
 };
 
 // Throw dppo::ConfigError naming the source and the key.
