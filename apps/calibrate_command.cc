@@ -4,7 +4,6 @@
 
 #include "commands.h"
 #include "dppo/eval/calibration.h"
-#include "dppo/util/files.h"
 
 namespace dppo::cli {
 
@@ -19,11 +18,15 @@ struct CalibrateArgs {
 };
 
 int run_calibrate(const CalibrateArgs& args) {
-  auto loaded = load_for_evaluation(args.source.path(), args.overrides, args.threads);
-  const auto results = calibrate(loaded, args.options);
-  std::cout << format_calibration(results);
-  if (!args.out.empty()) write_file_atomically(args.out, calibration_json(loaded, results));
-  return 0;
+  const std::string path = args.source.path();
+  auto loaded = load_for_evaluation(path, args.overrides, args.threads);
+  std::cout << policy_header(path, loaded) << std::endl;
+  const auto count = std::make_shared<CellCount>();
+  CalibrationOptions options = args.options;
+  options.progress = cell_progress(count);
+  const auto results = calibrate(loaded, options);
+  return keep_rows(*count, format_calibration(results), calibration_json(loaded, results),
+                   args.out);
 }
 
 }  // namespace
@@ -42,7 +45,7 @@ void add_calibrate_command(CLI::App& app) {
   command->add_option("--episodes", args->options.episodes, "episodes per beta")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  command->add_option("--seed", args->options.seed, "seed of the episodes");
+  command->add_option("--seed", args->options.seed, "seed of the episodes")->capture_default_str();
   command
       ->add_option("--snapshot-steps", args->options.snapshot_steps,
                    "steps of the first episode at which to keep the critic's distribution")

@@ -3,10 +3,12 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "dppo/config/train_config.h"
+#include "dppo/eval/cells.h"
 #include "dppo/runner/checkpoint.h"
 
 namespace dppo::cli {
@@ -65,6 +67,20 @@ void add_report_command(CLI::App& app);
 // Catches SIGINT and SIGTERM: the first sets the returned flag (the command finishes what it is
 // doing and keeps it), the second has the default action (ends the process at once).
 const std::atomic<bool>* stop_on_signals();
+
+// How many cells of a command ran: an interrupted command's rows are partial.
+struct CellCount {
+  int done = 0, total = -1;
+};
+
+// The stop request on Ctrl-C / SIGTERM (the cell in progress finishes, no other starts) and, on a
+// terminal, a progress line (cells done, ETA); `count` follows the cells done (apps/cells.cc).
+CellProgress cell_progress(const std::shared_ptr<CellCount>& count);
+
+// Prints the finished rows and writes them to `out`; a command stopped before its last cell
+// writes OUT.partial instead (never mistaken for a complete table) and exits 130.
+int keep_rows(const CellCount& count, const std::string& table, const std::string& json,
+              const std::string& out);
 
 // "PATH: ALGORITHM on TASK, iteration N; SIGN CONVENTION": the header of an evaluation's table.
 std::string policy_header(const std::string& path, const LoadedPolicy& loaded);

@@ -1,13 +1,12 @@
 #include <torch/torch.h>
 
 #include <filesystem>
-#include <fstream>
 #include <iostream>
+#include <memory>
 
 #include "commands.h"
 #include "dppo/config/config_file.h"
 #include "dppo/eval/risk_sweep.h"
-#include "dppo/util/files.h"
 
 namespace dppo::cli {
 
@@ -33,11 +32,11 @@ int run_eval(const EvalArgs& args) {
   for (double b : betas) {
     check_policy_beta(metric, loaded.config.risk.range(), b, args.allow_extrapolation);
   }
-  std::cout << policy_header(path.string(), loaded) << "\n";
-  const auto rows = risk_sweep(loaded, betas, args.episodes, args.seed, args.stochastic);
-  std::cout << format_table(rows);
-  if (!args.out.empty()) write_file_atomically(args.out, to_json(rows));
-  return 0;
+  std::cout << policy_header(path.string(), loaded) << std::endl;
+  const auto count = std::make_shared<CellCount>();
+  const auto rows =
+      risk_sweep(loaded, betas, args.episodes, args.seed, args.stochastic, cell_progress(count));
+  return keep_rows(*count, format_table(rows), to_json(rows), args.out);
 }
 
 }  // namespace
@@ -54,8 +53,10 @@ void add_eval_command(CLI::App& app) {
                    "comma-separated betas (default: wang -1.5,-0.5,0,0.5,1.5; cvar 0.1,0.5,1)")
       ->delimiter(',');
   command->add_option("--episodes", args->episodes, "episodes per beta")
-      ->check(CLI::PositiveNumber);
-  command->add_option("--seed", args->seed, "seed of the evaluation episodes");
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->add_option("--seed", args->seed, "seed of the evaluation episodes")
+      ->capture_default_str();
   command->add_option("--out", args->out, "also write the table as JSON to this file");
   command->add_option("--threads", args->threads, "threads for env stepping and LibTorch");
   command->add_flag("--stochastic", args->stochastic,

@@ -1,10 +1,5 @@
 // `dppo stepup`, `dppo course` and `dppo navigate`: commanded trials on a trained locomotion
 // policy (the paper's step-up experiment and obstacle course, and routes with a beta planner).
-#include <unistd.h>
-
-#include <chrono>
-#include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <memory>
 
@@ -13,66 +8,15 @@
 #include "dppo/eval/obstacle_course.h"
 #include "dppo/eval/risk_sweep.h"
 #include "dppo/eval/step_up.h"
-#include "dppo/util/files.h"
 
 namespace dppo::cli {
 
 namespace {
 
-std::string duration_text(double seconds) {
-  char text[32];
-  const long s = std::lround(seconds);
-  if (s >= 3600) {
-    std::snprintf(text, sizeof text, "%ldh%02ldm", s / 3600, s / 60 % 60);
-  } else {
-    std::snprintf(text, sizeof text, "%ldm%02lds", s / 60, s % 60);
-  }
-  return text;
-}
-
-// How many cells of a command ran: an interrupted command's rows are partial.
-struct CellCount {
-  int done = 0, total = -1;
-};
-
-// The stop request on Ctrl-C / SIGTERM and, on a terminal, a progress line (cells done, ETA).
-CellProgress cell_progress(const std::shared_ptr<CellCount>& count) {
-  CellProgress progress;
-  progress.stop = stop_on_signals();  // the cell in progress finishes, no other starts
-  const bool terminal = isatty(STDERR_FILENO);
-  const auto start = std::chrono::steady_clock::now();
-  progress.on_done = [count, terminal, start](int done, int total) {
-    *count = {done, total};
-    if (!terminal) return;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::fprintf(stderr, "\r%d of %d cells, %s, ETA %s   %s", done, total,
-                 duration_text(elapsed).c_str(),
-                 duration_text(elapsed / done * (total - done)).c_str(), done == total ? "\n" : "");
-  };
-  return progress;
-}
-
 constexpr const char* kTrialLegend =
     "refusal: never engaged the obstacle and did not fall; failure: engaged it or fell without "
     "getting across; success: across before any fall; fell: the share that fell (part of the "
     "failures); time: s to success";
-
-// Prints the finished rows and writes them to `out`; a command stopped before its last cell
-// writes OUT.partial instead (never mistaken for a complete table) and exits 130.
-int keep_rows(const CellCount& count, const std::string& table, const std::string& json,
-              const std::string& out) {
-  std::cout << table;
-  const bool partial = count.total < 0 || count.done < count.total;
-  const std::string file = partial ? out + ".partial" : out;
-  if (!out.empty()) write_file_atomically(file, json);
-  if (!partial) return 0;
-  std::cerr << "interrupted after " << count.done << " of "
-            << (count.total < 0 ? std::string("?") : std::to_string(count.total))
-            << " cells: the finished rows are above" << (out.empty() ? "" : " and in " + file)
-            << "\n";
-  return 130;
-}
 
 // What stepup, course and navigate do: the header (the policy and the legend, flushed so that a
 // watcher of the output knows the trials began), the cells with progress and a stop, the rows.

@@ -30,7 +30,8 @@ struct ViewArgs {
 void add_view_options(CLI::App& command, ViewArgs& args) {
   args.source.add_to(command);
   auto& v = args.view;
-  command.add_option("--scene", v.session.scene, "scene: " + scene_help())->capture_default_str();
+  auto* scene = command.add_option("--scene", v.session.scene, "scene: " + scene_help())
+                    ->capture_default_str();
   command
       .add_option("--betas", v.betas,
                   "comma-separated betas, one robot each, side by side (default: one robot at "
@@ -52,6 +53,14 @@ void add_view_options(CLI::App& command, ViewArgs& args) {
       ->delimiter(',')
       ->expected(3);
   command.add_flag("--no-overlay", args.no_overlay, "hide the text and value-distribution overlay");
+  command
+      .add_option("--route", v.route,
+                  "a route file (TOML, as navigate's): the robots follow it from its start, "
+                  "their betas set by the planners (the scene is the route's)")
+      ->excludes(scene);
+  command.add_option("--planner", v.planners,
+                     "with --route, a planner per robot: fixed:BETA | segments | "
+                     "critic[:key=value,...] (repeatable; default critic)");
   command.add_option("--seed", v.session.seed, "seed of the scene's random terrain")
       ->capture_default_str();
   add_threads_option(command, v.session.threads);
@@ -106,7 +115,8 @@ void add_record_command(CLI::App& app) {
   command->add_option("--timeline", record->timeline, "timeline TOML file")
       ->check(CLI::ExistingFile);
   command->add_option("--duration", record->duration,
-                      "s to record without a timeline (robots at their betas under --command)");
+                      "s to record without a timeline (robots at their betas under --command; "
+                      "with --route, default the route's time limit)");
   command->add_option("--out", record->out, "video file (.mp4) or directory ending in / for PNGs")
       ->required();
   command->add_option("--fps", record->fps, "frames per second")

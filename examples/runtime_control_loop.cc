@@ -1,9 +1,11 @@
 // A 50 Hz control loop driving an exported dppo policy with the dependency-free runtime.
 //   dppo export --run runs/wang --format runtime --out policy.bin
 //   build/examples/runtime_control_loop policy.bin [beta]
-// Only the C++ standard library and dppo/runtime/policy_runtime.h are needed: copy that header
-// into the robot's code base.
+// policy.metadata() is the export's JSON: joint order, default pose, action scale, PD gains,
+// control rate and observation layout. Only the C++ standard library and
+// dppo/runtime/policy_runtime.h are needed: copy that header into the robot's code base.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <thread>
@@ -19,6 +21,11 @@ int main(int argc, char** argv) {
   try {
     auto policy = dppo::runtime::Policy::load(argv[1]);
     const float beta = argc > 2 ? std::strtof(argv[2], nullptr) : 0.0f;
+    if (!std::isfinite(beta) || !policy.in_beta_range(beta)) {  // outside: the policy extrapolates
+      std::fprintf(stderr, "error: beta %s is outside the trained range [%g, %g]\n",
+                   argc > 2 ? argv[2] : "0", policy.beta_min(), policy.beta_max());
+      return 1;
+    }
     std::vector<float> obs(policy.num_inputs(), 0.0f), action(policy.num_actions());
     std::printf("policy: %u inputs + beta, %u actions; beta = %.2f\n", policy.num_inputs(),
                 policy.num_actions(), beta);

@@ -35,16 +35,17 @@ stale() { [ ! "$1" -nt "$2" ]; }
 
 # The step-up protocol of the refusal study: 1.2 m/s, betas -1.5 / 0 / +1.5, 40 trials per cell,
 # on THREADS threads (default 1; the tables do not depend on it).
-# stepup_checkpoints DPPO RUN KEPT AFTER: 27 and 41 cm at every checkpoint_N.pt of RUN past
-# iteration AFTER not yet measured (KEPT/checkpoints/step_up_N.json)
+# stepup_checkpoints DPPO RUN KEPT AFTER [EVERY]: 27 and 41 cm at every checkpoint_N.pt of RUN
+# past iteration AFTER (with EVERY, those whose N is a multiple of it) not yet measured
+# (KEPT/checkpoints/step_up_N.json)
 stepup_checkpoints() {
-  local dppo="$1" run="$2" kept="$3" after="$4" checkpoint it out
+  local dppo="$1" run="$2" kept="$3" after="$4" every="${5:-1}" checkpoint it out
   mkdir -p "$kept/checkpoints"
   for checkpoint in "$run"/checkpoint_*.pt; do
     [ -e "$checkpoint" ] || continue
     it=$(basename "$checkpoint" .pt); it=${it#checkpoint_}
     out="$kept/checkpoints/step_up_$it.json"
-    [ "$it" -le "$after" ] || [ -f "$out" ] && continue
+    [ "$it" -le "$after" ] || [ $((it % every)) -ne 0 ] || [ -f "$out" ] && continue
     $dppo stepup --checkpoint "$checkpoint" --heights 0.27,0.41 --betas=-1.5,0,1.5 --trials 40 \
       --speed 1.2 --threads "${THREADS:-1}" --out "$out.tmp" > /dev/null && mv "$out.tmp" "$out"
   done

@@ -177,11 +177,12 @@ TEST(Checkpoint, EveryDamagedByteIsRejectedBeforeParsing) {
   EXPECT_NE(load_error(dir / "flipped.pt").find("checksum mismatch"), std::string::npos);
 }
 
-TEST(Checkpoint, UnsealedLegacyFilesStillLoad) {
+TEST(Checkpoint, UnsealedLegacyFilesAreRefused) {
   const auto dir = temp_dir("legacy");
   const std::string good = checkpoint_bytes(dir / "good.pt");
   write_file_atomically(dir / "legacy.pt", unseal(good, dir / "good.pt"));
-  EXPECT_EQ(load_policy(dir / "legacy.pt").state.iteration, 5);
+  EXPECT_NE(load_error(dir / "legacy.pt").find("unsealed checkpoint"), std::string::npos)
+      << load_error(dir / "legacy.pt");
 }
 
 TEST(Checkpoint, SpecialFilesAreRefusedBeforeOpening) {

@@ -288,19 +288,26 @@ TEST(Cli, ASecondTrainerOnTheSameRunDirectoryIsRefused) {
   EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
 }
 
-TEST(Cli, EvalEndsPromptlyOnSigterm) {
+// An evaluation of many episodes, stopped half a second after its header: it is gone within two
+// seconds (the cell in progress is abandoned), exits 130, says so and writes no complete table.
+TEST(Cli, EvalEndsPromptlyOnSigtermAndSaysItIsPartial) {
   const auto dir = fresh_dir("sigterm");
   ASSERT_EQ(run("train " + kTiny + "--set runner.iterations=1 --out " + dir.string()).exit_code, 0);
-  // an evaluation of many episodes, stopped one second in: it must be gone within a second
+  const std::string out = (dir / "sweep.json").string(), log = (dir / "log").string();
   const std::string command =
-      std::string(DPPO_CLI) + " eval --run " + dir.string() +
-      " --episodes 200000 > /dev/null 2>&1 & pid=$!; sleep 1; "
+      std::string(DPPO_CLI) + " eval --run " + dir.string() + " --episodes 100000 --out " + out +
+      " > " + log + " 2>&1 & pid=$!; for i in $(seq 600); do grep -q iteration " + log +
+      " && break; sleep 0.05; done; sleep 0.5; "
       "kill -0 $pid 2>/dev/null || echo finished-early; kill -TERM $pid; "
-      "for i in $(seq 10); do kill -0 $pid 2>/dev/null || { echo gone; exit 0; }; sleep 0.1; "
-      "done; echo alive; kill -9 $pid";
+      "for i in $(seq 20); do kill -0 $pid 2>/dev/null || { wait $pid; echo gone rc=$?; exit 0; }; "
+      "sleep 0.1; done; echo alive; kill -9 $pid";
   const auto r = dppo::testing::run_shell(command);
   EXPECT_EQ(r.output.find("finished-early"), std::string::npos) << "make the evaluation longer";
-  EXPECT_NE(r.output.find("gone"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("gone rc=130"), std::string::npos) << r.output;
+  EXPECT_NE(dppo::testing::read_text(log).find("interrupted after 0 of"), std::string::npos)
+      << dppo::testing::read_text(log);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(fs::exists(out + ".partial"));
 }
 
 TEST(Cli, InterruptKeepsTheLastCheckpointAndResumes) {

@@ -16,6 +16,9 @@
 #include "dppo/algo/make_algorithm.h"
 #include "dppo/export/exported_policy.h"
 #include "dppo/runtime/policy_runtime.h"
+#include "dppo/tasks/locomotion/observation.h"
+#include "dppo/tasks/locomotion/robot.h"
+#include "dppo/util/json.h"
 
 namespace dppo {
 namespace {
@@ -36,9 +39,11 @@ fs::path temp_dir() {
 
 // A policy with random weights and normaliser statistics, saved and reloaded like a trained one.
 LoadedPolicy random_policy(const std::string& activation,
-                           AlgorithmKind algorithm = AlgorithmKind::kPpo) {
+                           AlgorithmKind algorithm = AlgorithmKind::kPpo,
+                           const std::string& task = "risky_bridge") {
   torch::manual_seed(5);
   TrainConfig config;
+  config.task = task;
   config.algorithm = algorithm;
   config.policy.activation = activation;
   config.policy.actor_hidden = {37,
@@ -242,11 +247,48 @@ TEST(RuntimeLoader, RejectsTruncatedCorruptedAndWrongVersionFiles) {
   corrupted[good.size() / 2] ^= 0x40;
   EXPECT_NE(load_error(corrupted).find("checksum"), std::string::npos);
   auto version = good;
-  version[8] = 3;  // version field, then a valid checksum: still refused
+  version[8] = 4;  // version field, then a valid checksum: still refused
   const uint32_t sum = runtime::fnv1a(version.data(), version.size() - 4);
   std::memcpy(version.data() + version.size() - 4, &sum, 4);
-  EXPECT_NE(load_error(version).find("version 3"), std::string::npos) << load_error(version);
+  EXPECT_NE(load_error(version).find("version 4"), std::string::npos) << load_error(version);
   EXPECT_NE(load_error({'x', 'y'}).find("magic"), std::string::npos);
+}
+
+// The runtime file and the ONNX model carry what a robot integrator needs: the beta range (a beta
+// outside it is reported), the joint order and an observation layout whose sizes add up to the
+// rough task's observation.
+TEST(ExportMetadata, RuntimeAndOnnxCarryTheBetaRangeAndTheRobotsDeployment) {
+  const LoadedPolicy loaded = random_policy("elu", AlgorithmKind::kPpo, "locomotion_rough");
+  const ExportedPolicy exported = extract_policy(loaded, false);
+  const auto bin = temp_dir() / "policy.bin", onnx_file = temp_dir() / "policy.onnx";
+  write_runtime_file(exported, bin.string());
+  write_onnx(exported, onnx_file.string());
+  const auto policy = runtime::Policy::load(bin.string());
+  const BetaRange range = loaded.config.risk.range();
+  ASSERT_TRUE(policy.has_beta_range());
+  EXPECT_FLOAT_EQ(policy.beta_min(), range.min);
+  EXPECT_FLOAT_EQ(policy.beta_max(), range.max);
+  EXPECT_TRUE(policy.in_beta_range(0.f));
+  EXPECT_FALSE(policy.in_beta_range(range.max + 0.5f));
+  const Json metadata = Json::parse(policy.metadata());
+  EXPECT_EQ(metadata["task"], "locomotion_rough");
+  const Json& robot = metadata["deployment"];
+  ASSERT_EQ(robot["joint_order"].size(), kNumJoints);
+  EXPECT_EQ(robot["joint_order"][2], "LF_KFE");
+  EXPECT_DOUBLE_EQ(robot["default_joint_pos"][1].get<double>(), default_joint_angles()[1]);
+  EXPECT_DOUBLE_EQ(robot["control_dt"].get<double>(), 0.02);
+  int columns = 0;
+  for (const auto& part : robot["observation"]) columns += part["size"].get<int>();
+  EXPECT_EQ(columns, locomotion_num_obs(true));
+  EXPECT_EQ(robot["observation"].back()["name"], "beta");
+  onnx::ModelProto model;
+  std::ifstream file(onnx_file, std::ios::binary);
+  ASSERT_TRUE(model.ParseFromIstream(&file));
+  std::string deployment;
+  for (const auto& entry : model.metadata_props()) {
+    if (entry.key() == "deployment") deployment = entry.value();
+  }
+  EXPECT_EQ(Json::parse(deployment), robot);
 }
 
 TEST(RuntimeLoader, RejectsNonFiniteOrHugeNormalisersWithAValidChecksum) {

@@ -12,6 +12,7 @@
 #include <numbers>
 
 #include "dppo/config/field.h"
+#include "dppo/eval/route_driver.h"
 #include "dppo/tasks/locomotion/scenes.h"
 #include "test_policies.h"
 
@@ -245,6 +246,50 @@ TEST(Navigation, TrialsOnARealPolicyAndErrorsBeforeSimulating) {
   EXPECT_THROW(navigation_experiment(options), ConfigError);
   options.routes = {(dir / "missing.toml").string()};
   EXPECT_THROW(navigation_experiment(options), std::runtime_error);
+  std::filesystem::remove_all(dir);
+}
+
+// play and record on a route: one robot per planner at the route's start, the follower driving
+// and the planners setting beta; the toggle swaps in the critic planner.
+TEST(RouteDriver, ViewsFollowTheRouteWithOneRobotPerPlanner) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("dppo_route_view_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "r.toml") << "scene = \"flat\"\nstart = [1, 2]\n[[segment]]\nto = [4, 2]\n";
+  ViewOptions view;
+  view.session.checkpoint = testing::flat_checkpoint().string();
+  view.route = (dir / "r.toml").string();
+  view.planners = {"fixed:1.5", "critic"};
+  const auto driver = prepare_view_route(view);
+  ASSERT_TRUE(driver);
+  ASSERT_EQ(view_robots(view), 2);
+  EXPECT_EQ(view.session.start_offsets.size(), 2u);
+  SessionOptions options = view.session;
+  options.robots = view_robots(view);
+  PlaySession session(options);
+  TeleopState state = initial_state(view, session.info());
+  for (int r = 0; r < 2; ++r) {  // both at the route's start
+    EXPECT_NEAR(session.data(r)->qpos[0], 1.0, 1e-9);
+    EXPECT_NEAR(session.data(r)->qpos[1], 2.0, 1e-9);
+  }
+  std::vector<int> falls_seen;
+  for (int step = 0; step < 50; ++step) {
+    drive_view(*driver, session, falls_seen, state);
+    session.step(state);
+  }
+  EXPECT_DOUBLE_EQ(state.betas[0], 1.5);
+  EXPECT_GT(state.commands[0][0], 0.0);  // walking towards the waypoint
+  EXPECT_EQ(state.notes[0].rfind("fixed:1.5", 0), 0u) << state.notes[0];
+  EXPECT_EQ(state.notes[1].rfind("critic: ", 0), 0u) << state.notes[1];
+  driver->toggle_planner(0);
+  EXPECT_EQ(driver->explain(0).rfind("critic", 0), 0u) << driver->explain(0);
+  // a planner without a route, and betas with one, are refused
+  ViewOptions bad = view;
+  bad.route.clear();
+  EXPECT_THROW(prepare_view_route(bad), std::invalid_argument);
+  bad = view;
+  bad.betas = {0.5};
+  EXPECT_THROW(prepare_view_route(bad), std::invalid_argument);
   std::filesystem::remove_all(dir);
 }
 

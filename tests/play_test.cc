@@ -233,6 +233,7 @@ TEST(Trials, TallyCountsEachTrialOnceAndFallsAsFailures) {
   records[2].fell = true;                                      // failure, fell
   records[4].succeeded = records[4].fell = true;               // fell first: failure
   records[3].success_time = 7.0;                               // refusal: its time is ignored
+  records[2].end_position = {1.5, 0.1, 0.2}, records[2].mean_speed = 0.3;
   const TrialOutcomes o = tally(records);
   EXPECT_EQ(o.trials, 5);
   EXPECT_DOUBLE_EQ(o.refusal, 0.2);
@@ -240,6 +241,14 @@ TEST(Trials, TallyCountsEachTrialOnceAndFallsAsFailures) {
   EXPECT_DOUBLE_EQ(o.success, 0.2);
   EXPECT_DOUBLE_EQ(o.fell, 0.4);
   EXPECT_DOUBLE_EQ(o.mean_success_time, 2.0);
+  // each failure keeps where it ended and how fast it went, in the JSON row too
+  ASSERT_EQ(o.failed.size(), 3u);
+  EXPECT_EQ(o.refused.size(), 1u);
+  EXPECT_TRUE(o.failed[1].fell);
+  EXPECT_DOUBLE_EQ(o.failed[1].end_position[0], 1.5);
+  Json row;
+  add_outcome_json(o, row);
+  EXPECT_DOUBLE_EQ(row["failed_trials"][1]["mean_speed"].get<double>(), 0.3);
   EXPECT_EQ(tally({}).trials, 0);
 }
 

@@ -77,6 +77,22 @@ TEST(Record, TwoSecondTimelineGivesAVideoWithEveryFrame) {
   EXPECT_FALSE(fs::exists(dir / "png" / "frame_00021.png"));
 }
 
+// A recording of a route: the route's time limit is the duration, one robot per planner.
+TEST(Record, ARouteIsRecordedForItsTimeLimit) {
+  const auto dir = fs::temp_directory_path() / "dppo_viz_route";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "r.toml") << "scene = \"flat\"\ntime_limit = 1.0\n[[segment]]\nto = [3, 0]\n";
+  const auto r = run_cli("record --checkpoint " + flat_checkpoint().string() + " --route " +
+                         (dir / "r.toml").string() +
+                         " --planner fixed:1 --planner critic --width 320 --height 240 --fps 5 "
+                         "--out " +
+                         (dir / "png").string() + "/");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "png" / "frame_00005.png"));
+  EXPECT_FALSE(fs::exists(dir / "png" / "frame_00006.png"));
+}
+
 TEST(Record, BadInputGivesAClearMessage) {
   const auto dir = fs::temp_directory_path() / "dppo_viz_bad";
   fs::create_directories(dir);

@@ -136,7 +136,11 @@ std::vector<CalibrationResult> calibrate(LoadedPolicy& loaded, const Calibration
                       options.allow_extrapolation);
   }
   std::vector<CalibrationResult> results;
-  for (double beta : betas) results.push_back(calibrate_at(loaded, beta, options));
+  for (double beta : betas) {
+    if (options.progress.stopped()) break;
+    results.push_back(calibrate_at(loaded, beta, options));
+    options.progress.done(results.size(), betas.size());
+  }
   return results;
 }
 

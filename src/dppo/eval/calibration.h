@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "dppo/eval/cells.h"
 #include "dppo/runner/checkpoint.h"
 
 namespace dppo {
@@ -51,6 +52,7 @@ struct CalibrationOptions {
   // actions drawn as in training (the policy the critic estimates) instead of the mean
   bool stochastic = false;
   bool allow_extrapolation = false;  // betas beyond the trained range (check_policy_beta)
+  CellProgress progress;             // a cell per beta
 };
 
 // Throws std::runtime_error if the policy's critic is not distributional.

@@ -1,4 +1,5 @@
-// The cells of a long evaluation (a step height x beta, a route x beta, a route x planner): a
+// The cells of a long evaluation (a beta of a risk sweep or a calibration, a step height x beta,
+// a route x beta, a route x planner): a
 // progress report after each, and a stop request that lets the cell in progress finish and runs
 // no more, so that an interrupted command keeps every finished row.
 #pragma once

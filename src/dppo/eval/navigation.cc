@@ -1,89 +1,20 @@
 #include "dppo/eval/navigation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
-#include <random>
 #include <sstream>
 
-#include "dppo/config/field.h"
-#include "dppo/eval/play_session.h"
+#include "dppo/eval/route_driver.h"
 #include "dppo/runner/checkpoint.h"
-#include "dppo/tasks/locomotion/scenes.h"
 #include "dppo/util/json.h"
 
 namespace dppo {
 
 namespace {
 
-constexpr double kSceneMargin = 1.0;  // m a waypoint keeps from the scene's edge
-constexpr double kTraceAlpha = 0.1;   // the lower tail the profile records, for every planner
-
-// A route with what running it needs: where it starts and how long it may take.
-struct PreparedRoute {
-  Route route;
-  Point2 start;
-  SpawnPose scene_start;  // where the scene puts robots: their start offsets are from it
-  double time_limit = 0;
-};
-
-Pose2 pose_of(const mjData* d) {
-  const mjtNum* q = d->qpos;  // base position, then the quaternion w, x, y, z
-  return {q[0], q[1],
-          std::atan2(2 * (q[3] * q[6] + q[4] * q[5]), 1 - 2 * (q[5] * q[5] + q[6] * q[6]))};
-}
-
-// Loads and checks every route against the policy before anything is simulated.
-std::vector<PreparedRoute> prepare_routes(const NavigationOptions& options,
-                                          const TrainConfig& config) {
-  std::vector<PreparedRoute> prepared;
-  for (const auto& path : options.routes) {
-    PreparedRoute p;
-    p.route = load_route(path);
-    const PlayScene scene = [&] {
-      try {
-        return make_play_scene(p.route.scene, config.locomotion.terrain, options.seed);
-      } catch (const std::invalid_argument& e) {
-        throw ConfigError(path + ": key 'scene': " + e.what());
-      }
-    }();
-    p.scene_start = scene.start;
-    p.start = p.route.start.value_or(Point2{scene.start.x, scene.start.y});
-    double x0 = -1e3, x1 = 1e3, y0 = -1e3, y1 = 1e3;  // a plane has no edge
-    if (scene.terrain) {
-      const HeightField& f = scene.terrain->field;
-      x0 = f.x0 + kSceneMargin, x1 = f.x0 + (f.nx - 1) * f.resolution - kSceneMargin;
-      y0 = f.y0 + kSceneMargin, y1 = f.y0 + (f.ny - 1) * f.resolution - kSceneMargin;
-    }
-    check_route_extent(p.route, p.start, x0, x1, y0, y1);
-    for (size_t k = 0; k < p.route.segments.size(); ++k) {
-      const auto& beta = p.route.segments[k].beta;
-      if (!beta) continue;
-      try {
-        check_policy_beta(config.risk.metric, config.risk.range(), *beta, false);
-      } catch (const std::invalid_argument& e) {
-        throw ConfigError(path + ": key 'segment[" + std::to_string(k + 1) +
-                          "].beta': " + e.what());
-      }
-    }
-    p.time_limit =
-        p.route.time_limit > 0 ? p.route.time_limit : default_time_limit(p.route, p.start);
-    prepared.push_back(std::move(p));
-  }
-  if (prepared.empty()) throw std::invalid_argument("navigate: no route given (--route FILE)");
-  return prepared;
-}
-
-std::vector<SpawnPose> noisy_starts(const PreparedRoute& p, const NavigationOptions& options) {
-  std::mt19937_64 rng(options.seed);
-  std::uniform_real_distribution<double> noise(-options.start_noise, options.start_noise);
-  std::vector<SpawnPose> offsets;
-  for (int k = 0; k < options.trials; ++k) {
-    offsets.push_back({p.start.x - p.scene_start.x + noise(rng),
-                       p.start.y - p.scene_start.y + noise(rng), noise(rng) / 3});
-  }
-  return offsets;
-}
+// of a share p of n trials (p may exceed 1 by rounding: 0 then)
+double binomial_se(double p, int n) { return std::sqrt(std::max(0.0, p * (1 - p)) / n); }
 
 struct TrialState {
   bool active = true, reached = false, fell = false;
@@ -103,8 +34,8 @@ void add_to_profile(RouteProfile& profile, double progress, double beta, double 
 }
 
 NavigationRow summarise(const PreparedRoute& p, const std::string& planner,
-                        const std::vector<TrialState>& trials,
-                        const std::vector<WaypointFollower>& followers, RouteProfile profile) {
+                        const std::vector<TrialState>& trials, const RouteDriver& driver,
+                        RouteProfile profile) {
   NavigationRow row;
   row.route = p.route.source, row.planner = planner;
   row.trials = static_cast<int>(trials.size());
@@ -113,7 +44,7 @@ NavigationRow summarise(const PreparedRoute& p, const std::string& planner,
   const double share = 1.0 / row.trials;
   for (size_t r = 0; r < trials.size(); ++r) {
     const auto& t = trials[r];
-    const std::string& where = p.route.segments[followers[r].segment()].name;
+    const std::string& where = p.route.segments[driver.follower(r).segment()].name;
     if (t.reached) {
       row.reached += share, sum += t.time, squares += t.time * t.time;
     } else if (t.fell) {
@@ -148,12 +79,11 @@ NavigationRow run_cell(const NavigationOptions& options, const PreparedRoute& p,
   session_options.stochastic = options.stochastic;
   session_options.threads = options.threads;
   session_options.fallen_hold = 2 * p.time_limit;  // the fallen stay down
-  session_options.start_offsets = noisy_starts(p, options);
+  session_options.start_offsets =
+      route_starts(p, options.trials, options.start_noise, options.seed);
   PlaySession session(session_options);
   const int n = session.robots();
-  std::vector<WaypointFollower> followers(n, WaypointFollower(p.route, p.start, options.follower));
-  std::vector<std::unique_ptr<Planner>> planners;
-  for (int r = 0; r < n; ++r) planners.push_back(make_planner(spec));
+  RouteDriver driver(p, options.follower, std::vector<PlannerSpec>(n, spec));
   std::vector<TrialState> trials(n);
   TeleopState state;
   state.betas.assign(n, neutral_beta(session.info().metric));
@@ -162,18 +92,13 @@ NavigationRow run_cell(const NavigationOptions& options, const PreparedRoute& p,
   for (int active = n; active > 0 && session.time() < p.time_limit;) {
     for (int r = 0; r < n; ++r) {
       if (!trials[r].active) continue;
-      const NavCommand c = followers[r].command(pose_of(session.data(r)));
-      state.commands[r] = {c.vx, c.vy, c.yaw_rate};
-      if (followers[r].done()) {
+      driver.drive(r, session, state);
+      if (driver.done(r)) {
         trials[r] = {false, true, false, session.time()};
         --active;
         continue;
       }
-      const auto quantiles = session.value_distribution(r, state.betas[r]).quantiles;
-      const PlannerInput in{session.time(), followers[r].progress(),
-                            p.route.segments[followers[r].segment()].beta, &quantiles};
-      state.betas[r] = planners[r]->beta(in);
-      add_to_profile(profile, in.progress, state.betas[r], lower_tail(quantiles, kTraceAlpha));
+      add_to_profile(profile, driver.follower(r).progress(), state.betas[r], driver.tail(r));
     }
     session.step(state);
     for (int r = 0; r < n; ++r) {
@@ -181,7 +106,7 @@ NavigationRow run_cell(const NavigationOptions& options, const PreparedRoute& p,
         trials[r] = {false, false, true, session.time()}, --active;
     }
   }
-  return summarise(p, spec.name, trials, followers, std::move(profile));
+  return summarise(p, spec.name, trials, driver, std::move(profile));
 }
 
 }  // namespace
@@ -201,7 +126,10 @@ std::vector<std::string> default_planners(RiskMetric metric) {
 std::vector<NavigationRow> navigation_experiment(const NavigationOptions& options) {
   if (options.trials <= 0) throw std::invalid_argument("navigate: --trials must be > 0");
   const TrainConfig config = load_policy(options.checkpoint).config;
-  const auto routes = prepare_routes(options, config);
+  std::vector<PreparedRoute> routes;
+  for (const auto& path : options.routes)
+    routes.push_back(prepare_route(path, config, options.seed));
+  if (routes.empty()) throw std::invalid_argument("navigate: no route given (--route FILE)");
   std::vector<PlannerSpec> specs;
   for (const auto& name :
        options.planners.empty() ? default_planners(config.risk.metric) : options.planners) {
@@ -225,7 +153,7 @@ std::string format_navigation(const std::vector<NavigationRow>& rows) {
          "time s  +-sd  where it failed\n";
   char line[192];
   for (const auto& r : rows) {
-    const double se = std::sqrt(r.reached * (1 - r.reached) / r.trials);
+    const double se = binomial_se(r.reached, r.trials);
     std::snprintf(line, sizeof line, "%-26s %-18s %6d %7.3f %5.3f %7.3f %7.3f %7.2f %5.2f  ",
                   r.route.c_str(), r.planner.c_str(), r.trials, r.reached, se, r.fell, r.stopped,
                   r.mean_time, r.time_sd);
@@ -249,7 +177,7 @@ std::string navigation_json(const std::vector<NavigationRow>& rows, const std::s
                    {"planner", r.planner},
                    {"trials", r.trials},
                    {"reached", r.reached},
-                   {"reached_se", std::sqrt(r.reached * (1 - r.reached) / r.trials)},
+                   {"reached_se", binomial_se(r.reached, r.trials)},
                    {"fell", r.fell},
                    {"stopped", r.stopped},
                    {"mean_time_s", r.mean_time},

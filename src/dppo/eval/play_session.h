@@ -83,13 +83,18 @@ struct ViewOptions {
   std::array<double, 3> command{};  // the initial (vx, vy, yaw rate) command, within teleop limits
   int width = 1280, height = 720;
   bool overlay = true;
+  // a route file the robots follow (nav/route.h; eval/route_driver.h): one robot per planner
+  // (fixed:BETA, segments, critic; default critic), betas set by the planners
+  std::string route;
+  std::vector<std::string> planners;
 };
 
 // The initial teleoperation state of a view: the betas (checked against the policy's range).
 TeleopState initial_state(const ViewOptions& options, const PolicyInfo& info);
 // Robots a view shows.
 inline int view_robots(const ViewOptions& options) {
-  return options.betas.empty() ? 1 : static_cast<int>(options.betas.size());
+  const size_t robots = options.route.empty() ? options.betas.size() : options.planners.size();
+  return robots == 0 ? 1 : static_cast<int>(robots);
 }
 
 // How risk-averse beta is under a metric, in [-1, 1]: 2 (g_beta(0.5) - 0.5), > 0 averse,

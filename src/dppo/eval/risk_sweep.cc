@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include "dppo/runner/env_tensors.h"
@@ -22,9 +23,10 @@ struct Episodes {
   std::vector<EpisodeRecord> records;
 };
 
-// One episode per env of the policy (its mean action, or actions drawn) at a fixed beta.
-Episodes run_episodes(LoadedPolicy& loaded, double beta, int episodes, uint64_t seed,
-                      bool stochastic) {
+// One episode per env of the policy (its mean action, or actions drawn) at a fixed beta; nullopt
+// if `progress` asks to stop first (a cell of many episodes is abandoned, not finished).
+std::optional<Episodes> run_episodes(LoadedPolicy& loaded, double beta, int episodes, uint64_t seed,
+                                     bool stochastic, const CellProgress& progress) {
   torch::NoGradGuard no_grad;
   auto env = make_task(loaded.config, {true, beta}, episodes);
   // the penalty curriculum where training left it, not at its start
@@ -36,6 +38,7 @@ Episodes run_episodes(LoadedPolicy& loaded, double beta, int episodes, uint64_t 
   int remaining = episodes;
   auto generator = at::make_generator<at::CPUGeneratorImpl>(seed);
   while (remaining > 0) {
+    if (progress.stopped()) return std::nullopt;
     const auto obs = loaded.policy->normalize(view_rows(env->obs(), episodes, spec.num_obs));
     const auto actions = (stochastic ? loaded.policy->sampled_action(obs, generator)
                                      : loaded.policy->deterministic_action(obs))
@@ -48,7 +51,7 @@ Episodes run_episodes(LoadedPolicy& loaded, double beta, int episodes, uint64_t 
       --remaining;
     }
   }
-  return {spec, std::move(first)};
+  return Episodes{spec, std::move(first)};
 }
 
 double metric_or(const EnvSpec& spec, const EpisodeSummary& s, const std::string& name,
@@ -138,16 +141,21 @@ std::vector<double> default_sweep_betas(const TrainConfig& config) {
 }
 
 std::vector<RiskSweepRow> risk_sweep(LoadedPolicy& loaded, const std::vector<double>& betas,
-                                     int episodes, uint64_t seed, bool stochastic) {
+                                     int episodes, uint64_t seed, bool stochastic,
+                                     const CellProgress& progress) {
   std::vector<RiskSweepRow> rows;
   for (double beta : betas) {
     // the same seed for every beta: differences come from the policy, not from the gusts drawn
-    const auto [spec, records] = run_episodes(loaded, beta, episodes, seed, stochastic);
+    const auto cell = run_episodes(loaded, beta, episodes, seed, stochastic, progress);
+    if (!cell) break;
+    const auto& [spec, records] = *cell;
     const bool has_beta = spec.beta_column >= 0;
     const double shown = has_beta ? beta : neutral_beta(loaded.config.risk.metric);
     rows.push_back(make_row(loaded.config, shown, spec, records));
     rows.back().stochastic = stochastic;
-    if (!has_beta) break;  // a task without beta: one row says it all
+    // a task without beta: one row says it all
+    progress.done(rows.size(), has_beta ? betas.size() : 1);
+    if (!has_beta) break;
   }
   return rows;
 }

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "dppo/eval/cells.h"
 #include "dppo/runner/checkpoint.h"
 
 namespace dppo {
@@ -39,9 +40,11 @@ std::string algorithm_name(const TrainConfig& config);
 std::vector<double> default_sweep_betas(const TrainConfig& config);
 
 // stochastic: actions drawn as in training instead of the mean (the paper's evaluation, and
-// the default, is deterministic)
+// the default, is deterministic). A cell per beta; a stop abandons the cell in progress (it may
+// be many episodes long) and returns the finished rows.
 std::vector<RiskSweepRow> risk_sweep(LoadedPolicy& loaded, const std::vector<double>& betas,
-                                     int episodes, uint64_t seed, bool stochastic = false);
+                                     int episodes, uint64_t seed, bool stochastic = false,
+                                     const CellProgress& progress = {});
 
 std::string format_table(const std::vector<RiskSweepRow>& rows);
 std::string to_json(const std::vector<RiskSweepRow>& rows);

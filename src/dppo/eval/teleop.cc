@@ -76,6 +76,9 @@ TeleopState apply_key(TeleopState s, Key key, const TeleopLimits& limits) {
     case Key::kOverlay:
       s.overlay = !s.overlay;
       break;
+    case Key::kPlanner:
+      s.planner_toggle_requested = true;
+      break;
     case Key::kQuit:
       s.quit = true;
       break;
@@ -101,8 +104,9 @@ TeleopState apply_gamepad(TeleopState s, const GamepadInput& pad, const GamepadI
 std::string key_help() {
   return "W/S or Up/Down: forward speed; A/D: sideways speed; Q/E or Left/Right: turn rate;\n"
          "Space: stop; +/- or PageUp/PageDown: beta; Tab: select robot (then all); R: reset;\n"
-         "P: pause; C: camera follows; H: overlay; Esc: quit. Gamepad: left stick drives, right\n"
-         "stick turns, bumpers change beta, A resets, Start pauses.";
+         "P: pause; C: camera follows; H: overlay; N: critic planner on / off (--route); Esc:\n"
+         "quit. Gamepad: left stick drives, right stick turns, bumpers change beta, A resets,\n"
+         "Start pauses.";
 }
 
 }  // namespace dppo

@@ -25,6 +25,7 @@ enum class Key {
   kPause,      // (P)
   kFollow,     // camera follows the selected robot (C)
   kOverlay,    // show / hide the overlay (H)
+  kPlanner,    // on a route: the selected robot(s) swap to the critic planner and back (N)
   kQuit,       // (Escape)
 };
 
@@ -44,7 +45,9 @@ struct TeleopState {
   std::vector<double> betas;  // one per robot
   int selected = -1;          // robot the beta keys change and the overlay shows; -1 = all
   bool paused = false, follow = true, overlay = true, quit = false;
-  bool reset_requested = false;  // the viewer resets the robots and clears this
+  bool reset_requested = false;           // the viewer resets the robots and clears this
+  bool planner_toggle_requested = false;  // the viewer swaps planners (kPlanner), clears this
+  std::vector<std::string> notes;         // per robot, what set its beta (a route's planner)
 };
 
 TeleopState apply_key(TeleopState state, Key key, const TeleopLimits& limits);

@@ -60,8 +60,10 @@ TrialOutcomes tally(const std::vector<TrialRecord>& records) {
       ++successes;
     } else if (r.tried || r.fell) {
       o.failure += share;
+      o.failed.push_back({r.fell, r.end_position, r.mean_speed});
     } else {
       o.refusal += share;
+      o.refused.push_back({r.fell, r.end_position, r.mean_speed});
     }
   }
   if (successes > 0) o.mean_success_time /= successes;
@@ -92,6 +94,8 @@ std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher&
   state.vx = setup.speed;
   state.betas.assign(robots, setup.beta);
   std::vector<TrialRecord> records(robots);
+  std::vector<double> spawn_x(robots);
+  for (int r = 0; r < robots; ++r) spawn_x[r] = session.data(r)->qpos[0];
   std::vector<uint8_t> ended(robots, 0);  // fell at any time: the return ends there
   while (session.time() < setup.duration) {
     session.step(state);
@@ -116,7 +120,11 @@ std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher&
       if (record.succeeded) record.success_time = session.time();
     }
   }
+  const SpawnPose& start = session.scene().start;
   for (int r = 0; r < robots; ++r) {
+    const double* base = session.data(r)->qpos;
+    records[r].end_position = {base[0] - start.x, base[1] - start.y, base[2]};
+    records[r].mean_speed = (base[0] - spawn_x[r]) / session.time();
     records[r].probes.finish(
         session.info().gamma,
         ended[r] ? std::vector<double>{} : session.value_distribution(r, setup.beta).quantiles);
@@ -159,6 +167,16 @@ void add_outcome_json(const TrialOutcomes& o, Json& row) {
   row["fell"] = o.fell;
   row["mean_success_time_s"] = o.mean_success_time;
   if (!o.probes.empty()) row["critic_probes"] = probe_json(o.probes);
+  const auto ends = [](const std::vector<TrialOutcomes::End>& list) {
+    Json all = Json::array();
+    for (const auto& e : list) {
+      all.push_back(
+          {{"fell", e.fell}, {"end_position", e.end_position}, {"mean_speed", e.mean_speed}});
+    }
+    return all;
+  };
+  row["failed_trials"] = ends(o.failed);
+  row["refused_trials"] = ends(o.refused);
   const ApproachValues& a = o.approach;
   if (a.trials == 0) return;
   Json approach = {{"trials", a.trials},

@@ -6,6 +6,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
@@ -28,6 +29,10 @@ struct TrialRecord {
   // it never did): what the policy expected of the obstacle before engaging it
   ValueDistribution approach;
   ProbeTrace probes;  // the critic at TrialSetup::probes and when engaged, and what followed
+  // where the base ended, m from the scene's start (x along the obstacle), and its mean forward
+  // speed from its spawn over the trial: how a failure without a fall ended (a stall, a drift)
+  std::array<double, 3> end_position{};
+  double mean_speed = 0;
 };
 
 // The critic's view of the obstacle over the trials that passed the approach line: the quantiles
@@ -47,6 +52,14 @@ struct TrialOutcomes {
   double mean_success_time = 0;                  // s, over the successes (0 if none)
   ApproachValues approach;
   std::vector<ProbeCalibration> probes;
+  // where a trial ended and how fast it went: a refusal that stopped at the obstacle or one that
+  // never walked, a failure that stalled on it or drifted off
+  struct End {
+    bool fell = false;
+    std::array<double, 3> end_position{};
+    double mean_speed = 0;
+  };
+  std::vector<End> failed, refused;
 };
 
 TrialOutcomes tally(const std::vector<TrialRecord>& records);

@@ -5,6 +5,8 @@
 #include <stdexcept>
 
 #include "dppo/eval/risk_sweep.h"
+#include "dppo/tasks/registry.h"
+#include "dppo/util/json.h"
 
 namespace dppo {
 
@@ -74,7 +76,19 @@ ExportedPolicy extract_policy(const LoadedPolicy& loaded, bool with_critic) {
   out.observation_layout = "inputs: obs = the task's " + std::to_string(shape.num_obs) +
                            " raw observations without column " + std::to_string(shape.beta_column) +
                            " (beta), beta = [batch, 1]";
+  out.deployment = deployment_metadata(loaded.config);
   return out;
+}
+
+std::string metadata_json(const ExportedPolicy& p) {
+  const Json metadata = {{"task", p.task},
+                         {"algorithm", p.algorithm},
+                         {"metric", p.metric},
+                         {"beta_range", {p.beta_min, p.beta_max}},
+                         {"sign_convention", p.sign_convention},
+                         {"observation_layout", p.observation_layout},
+                         {"deployment", Json::parse(p.deployment.empty() ? "{}" : p.deployment)}};
+  return metadata.dump();
 }
 
 }  // namespace dppo

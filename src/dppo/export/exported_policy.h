@@ -30,7 +30,11 @@ struct ExportedPolicy {
   // metadata
   std::string task, algorithm, metric, sign_convention, observation_layout;
   double beta_min = 0, beta_max = 0;
+  std::string deployment;  // JSON: joint order, pose, gains, rate... (tasks/registry.h)
 };
+
+// Every metadata field as one JSON object (TorchScript's `metadata`, the runtime file's header).
+std::string metadata_json(const ExportedPolicy& policy);
 
 // Throws std::runtime_error if the policy's task has no beta column, or the critic is asked of a
 // SAC policy (its Q(s, a) is not exported).

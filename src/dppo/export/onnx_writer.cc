@@ -120,6 +120,7 @@ void describe(onnx::ModelProto& model, const ExportedPolicy& p) {
   add_metadata(model, "sign_convention", p.sign_convention);
   add_metadata(model, "observation_layout", p.observation_layout);
   add_metadata(model, "beta_column", std::to_string(p.beta_column));
+  add_metadata(model, "deployment", p.deployment);
 }
 
 // full observation "full_obs": obs[:, :c], beta, obs[:, c:] (empty parts left out)

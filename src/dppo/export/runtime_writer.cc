@@ -43,6 +43,11 @@ void write_runtime_file(const ExportedPolicy& policy, const std::string& path) {
   w.u32(activation_code(policy.activation));
   const float limit = static_cast<float>(policy.action_limit);
   w.raw(&limit, 4);
+  const float range[2] = {static_cast<float>(policy.beta_min), static_cast<float>(policy.beta_max)};
+  w.raw(range, sizeof range);
+  const std::string metadata = metadata_json(policy);
+  w.u32(metadata.size());
+  w.raw(metadata.data(), metadata.size());
   w.u32(policy.actor.size());
   w.u32(policy.actor.front().inputs);
   for (const auto& layer : policy.actor) w.u32(layer.outputs);

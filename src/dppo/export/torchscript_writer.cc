@@ -7,7 +7,6 @@
 
 #include "dppo/export/exported_policy.h"
 #include "dppo/util/files.h"
-#include "dppo/util/json.h"
 
 namespace dppo {
 
@@ -32,16 +31,6 @@ std::string mlp_script(torch::jit::Module& module, const std::vector<DenseLayer>
       << "\n";
   }
   return s.str();
-}
-
-std::string metadata_json(const ExportedPolicy& p) {
-  const Json metadata = {{"task", p.task},
-                         {"algorithm", p.algorithm},
-                         {"metric", p.metric},
-                         {"beta_range", {p.beta_min, p.beta_max}},
-                         {"sign_convention", p.sign_convention},
-                         {"observation_layout", p.observation_layout}};
-  return metadata.dump();
 }
 
 }  // namespace

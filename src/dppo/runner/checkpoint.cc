@@ -1,6 +1,5 @@
 #include "dppo/runner/checkpoint.h"
 
-#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
@@ -59,7 +58,8 @@ auto reading(const std::filesystem::path& path, Read&& read) {
 }
 
 // Checkpoints are sealed (util/files.h): a damaged file is rejected before LibTorch parses any
-// of it. Files written before seals existed (a bare LibTorch zip) still load, unverified.
+// of it. Files written before seals existed (a bare LibTorch zip) are refused: 2 of 18 damaged
+// ones loaded and changed results silently.
 std::string read_checkpoint_file(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) {
     throw std::runtime_error(path.string() + ": checkpoint not found");
@@ -69,14 +69,15 @@ std::string read_checkpoint_file(const std::filesystem::path& path) {
 
 void open_archive(torch::serialize::InputArchive& archive, std::string bytes,
                   const std::filesystem::path& path) {
-  if (is_sealed(bytes)) {
-    bytes = unseal(bytes, path);
-  } else if (bytes.rfind("PK", 0) == 0) {
-    std::fprintf(stderr, "warning: %s has no checksum (written before dppo sealed checkpoints)\n",
-                 path.c_str());
-  } else {
+  if (bytes.rfind("PK", 0) == 0) {  // damage in it could change results unnoticed
+    throw std::runtime_error(path.string() +
+                             ": unsealed checkpoint (a bare LibTorch zip, written before dppo "
+                             "sealed checkpoints): refused, its damage cannot be detected");
+  }
+  if (!is_sealed(bytes)) {
     throw std::runtime_error(path.string() + ": not a dppo checkpoint (no DPPOSEAL header)");
   }
+  bytes = unseal(bytes, path);
   try {
     archive.load_from(bytes.data(), bytes.size());
   } catch (const c10::Error& e) {

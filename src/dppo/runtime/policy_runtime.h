@@ -3,13 +3,18 @@
 //
 // File format (little endian), written by `dppo export --format runtime`:
 //   char[8]   magic "DPPOPOL\0"
-//   uint32    version (2; version 1 files, without action_limit, are read too)
+//   uint32    version (3; versions 1, without action_limit, and 2, without the beta range and
+//             metadata, are read too)
 //   uint32    num_obs        observations the policy was trained on, beta included
 //   uint32    num_actions
 //   uint32    beta_column    index of beta among the num_obs observations
 //   uint32    activation     0 = elu, 1 = relu, 2 = tanh
 //   float32   action_limit   0 = the action is the last layer's output; > 0 = action_limit *
 //                            tanh(output) (a SAC / DSAC policy)
+//   float32   beta_min, beta_max   the beta range the policy was trained on (version 3)
+//   uint32    metadata_size, char[metadata_size] metadata   JSON text (version 3): task, metric,
+//                            sign convention and `deployment` (joint order, default pose, action
+//                            scale, PD gains, control rate, observation layout), as exported
 //   uint32    num_layers     L linear layers
 //   uint32[L+1] widths       widths[0] = num_obs, widths[L] = num_actions
 //   float32[num_obs] mean, float32[num_obs] scale   normalised obs = (obs - mean) * scale
@@ -35,7 +40,8 @@
 namespace dppo::runtime {
 
 inline constexpr char kMagic[8] = {'D', 'P', 'P', 'O', 'P', 'O', 'L', '\0'};
-inline constexpr uint32_t kVersion = 2;
+inline constexpr uint32_t kVersion = 3;
+inline constexpr uint32_t kMaxMetadata = 1u << 20;
 inline constexpr uint32_t kMaxWidth = 1u << 16;
 inline constexpr uint64_t kMaxParameters = 1ull << 28;
 
@@ -264,6 +270,16 @@ class Policy {
   uint32_t beta_column() const { return beta_column_; }
   // Observations the caller passes: all but beta, in training order.
   uint32_t num_inputs() const { return num_obs() - 1; }
+  // The beta range the policy was trained on; a beta outside it extrapolates (files before
+  // version 3 do not say: has_beta_range() is false and every beta is in range).
+  bool has_beta_range() const { return has_beta_range_; }
+  float beta_min() const { return beta_min_; }
+  float beta_max() const { return beta_max_; }
+  bool in_beta_range(float beta) const {
+    return !has_beta_range_ || (beta >= beta_min_ && beta <= beta_max_);
+  }
+  // The export's metadata as JSON text (empty before version 3).
+  const std::string& metadata() const { return metadata_; }
 
   // The dense-layer kernel act() uses: best_kernel() from the load on; another one the CPU runs
   // may be chosen (tests, benchmarks). Throws std::invalid_argument for one it does not run.
@@ -321,6 +337,7 @@ class Policy {
         throw std::runtime_error("action limit is negative, not finite or beyond 1e8");
       }
     }
+    if (version >= 3) read_range_and_metadata(r);
     const uint32_t layers = r.u32();
     activation_ = static_cast<Activation>(activation);
     if (layers < 1 || layers > 64) throw std::runtime_error("layer count out of range");
@@ -382,6 +399,21 @@ class Policy {
     }
   };
 
+  void read_range_and_metadata(Reader& r) {
+    beta_min_ = r.f32();
+    beta_max_ = r.f32();
+    if (!(std::isfinite(beta_min_) && std::isfinite(beta_max_) && beta_min_ <= beta_max_)) {
+      throw std::runtime_error("beta range is not finite or empty");
+    }
+    has_beta_range_ = true;
+    const uint32_t size = r.u32();
+    if (size > kMaxMetadata || r.offset + size > r.bytes.size()) {
+      throw std::runtime_error("metadata size out of range (truncated header)");
+    }
+    metadata_.assign(reinterpret_cast<const char*>(r.bytes.data() + r.offset), size);
+    r.offset += size;
+  }
+
   void activate(float* y, uint32_t n) const {
 #ifdef DPPO_RUNTIME_X86
     if (activation_ == Activation::kElu && kernel_ != Kernel::kPortable) {
@@ -407,6 +439,9 @@ class Policy {
   uint32_t beta_column_ = 0;
   Activation activation_ = Activation::kElu;
   float action_limit_ = 0;  // > 0: actions squashed to [-limit, limit]
+  bool has_beta_range_ = false;
+  float beta_min_ = 0, beta_max_ = 0;
+  std::string metadata_;
   // Values a trained policy never holds (non-finite, or beyond +-1e8, which would overflow
   // activations to inf) mean a damaged or forged file.
   static void require_bounded(const std::vector<float>& values, const char* what) {

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "dppo/tasks/locomotion/deployment.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
 #include "dppo/tasks/pendulum/pendulum.h"
 #include "dppo/tasks/risky_bridge/risky_bridge.h"
@@ -15,17 +16,26 @@ struct TaskEntry {
   std::unique_ptr<VecEnv> (*make)(const TrainConfig&, const TaskOptions&, int);
   // the task's reward-shaping baseline, if it has any (nullptr: never)
   std::optional<RewardShapingBaseline> (*shaping)(const TrainConfig&) = nullptr;
+  // what a robot needs besides the network (nullptr: nothing)
+  Json (*deployment)(const TrainConfig&) = nullptr;
 };
 
 std::optional<RewardShapingBaseline> shaping_of_locomotion(const TrainConfig& config) {
   return locomotion_shaping(config.locomotion.rewards);
 }
 
+Json flat_deployment(const TrainConfig& config) {
+  return locomotion_deployment(config.locomotion, false);
+}
+Json rough_deployment(const TrainConfig& config) {
+  return locomotion_deployment(config.locomotion, true);
+}
+
 const std::vector<TaskEntry>& tasks() {
   static const std::vector<TaskEntry> list = {
       {"risky_bridge", &make_risky_bridge},
-      {"locomotion_flat", &make_locomotion_flat, &shaping_of_locomotion},
-      {"locomotion_rough", &make_locomotion_rough, &shaping_of_locomotion},
+      {"locomotion_flat", &make_locomotion_flat, &shaping_of_locomotion, &flat_deployment},
+      {"locomotion_rough", &make_locomotion_rough, &shaping_of_locomotion, &rough_deployment},
       {"pendulum", &make_pendulum},
   };
   return list;
@@ -55,6 +65,11 @@ void check_task(const std::string& name) { find_task(name); }
 std::optional<RewardShapingBaseline> reward_shaping(const TrainConfig& config) {
   const TaskEntry& task = find_task(config.task);
   return task.shaping ? task.shaping(config) : std::nullopt;
+}
+
+std::string deployment_metadata(const TrainConfig& config) {
+  const TaskEntry& task = find_task(config.task);
+  return task.deployment ? task.deployment(config).dump() : "{}";
 }
 
 std::unique_ptr<VecEnv> make_task(const TrainConfig& config, const TaskOptions& options,

@@ -30,6 +30,11 @@ void check_task(const std::string& name);
 std::unique_ptr<VecEnv> make_task(const TrainConfig& config, const TaskOptions& options,
                                   int num_envs);
 
+// What running the task's policy on a robot needs besides the network, as JSON text: for the
+// locomotion tasks the joint order, default pose, action scale, PD gains, control rate and the
+// observation's layout (tasks/locomotion/deployment.h); "{}" for the other tasks.
+std::string deployment_metadata(const TrainConfig& config);
+
 // The reward-shaping baseline a config's task trains with, if any.
 std::optional<RewardShapingBaseline> reward_shaping(const TrainConfig& config);
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "dppo/eval/route_driver.h"
 #include "dppo/eval/timeline.h"
 #include "dppo/viz/headless_gl.h"
 #include "dppo/viz/renderer.h"
@@ -11,22 +12,29 @@
 namespace dppo::viz {
 
 int record(const RecordOptions& options) {
-  if (options.timeline.empty() && !(options.duration > 0)) {
-    throw std::invalid_argument("record: give --timeline FILE or --duration SECONDS");
+  ViewOptions view = options.view;
+  double time_limit = 0;
+  const auto driver = prepare_view_route(view, &time_limit);
+  if (driver && !options.timeline.empty()) {
+    throw std::invalid_argument("record: --timeline and --route: on a route the follower drives");
   }
-  SessionOptions session_options = options.view.session;
-  session_options.robots = view_robots(options.view);
+  if (options.timeline.empty() && !(options.duration > 0) && !driver) {
+    throw std::invalid_argument("record: give --timeline FILE, --duration SECONDS or --route FILE");
+  }
+  SessionOptions session_options = view.session;
+  session_options.robots = view_robots(view);
   PlaySession session(session_options);
   const TeleopLimits limits = teleop_limits(session.info().beta);
   Timeline timeline;
-  timeline.duration = options.duration;
+  timeline.duration = options.duration > 0 ? options.duration : time_limit;
   if (!options.timeline.empty()) {
     timeline = load_timeline(options.timeline);
     check_timeline(timeline, session.robots(), limits);
   }
-  TeleopState state = initial_state(options.view, session.info());
+  TeleopState state = initial_state(view, session.info());
+  std::vector<int> falls_seen;
 
-  const int width = options.view.width, height = options.view.height;
+  const int width = view.width, height = view.height;
   HeadlessGl gl;
   Renderer renderer(session.model(), width, height);
   VideoWriter video(options.out, width, height, options.fps);
@@ -38,6 +46,7 @@ int record(const RecordOptions& options) {
     while (clock <= frame_time + 1e-9) {
       state = apply_events(timeline, clock, clock + session.policy_dt(), state);
       if (state.reset_requested) session.reset(), state.reset_requested = false;
+      if (driver) drive_view(*driver, session, falls_seen, state);
       session.step(state);
       clock += session.policy_dt();
     }

@@ -98,6 +98,17 @@ void fill_figure(mjvFigure& f, const ValueDistribution& d, const std::string& ti
   f.range[1][0] = 0, f.range[1][1] = 1;
 }
 
+constexpr int kMinFigureWidth = 480;  // px of frame below which the value figure is left out
+
+// The overlay's font grows with the frame, so that its text keeps a similar share of it (a frame
+// under 400 px high gets half-size text).
+int font_scale(int height) {
+  if (height < 400) return mjFONTSCALE_50;
+  if (height < 600) return mjFONTSCALE_100;
+  if (height < 1200) return mjFONTSCALE_150;
+  return mjFONTSCALE_200;
+}
+
 std::string status_text(const PlaySession& session, const TeleopState& state) {
   const auto& info = session.info();
   char line[256];
@@ -109,9 +120,10 @@ std::string status_text(const PlaySession& session, const TeleopState& state) {
   text += line;
   for (int r = 0; r < session.robots(); ++r) {
     const bool selected = state.selected == r || state.selected < 0;
-    std::snprintf(line, sizeof line, "%s robot %d  %s  falls %d%s\n", selected ? ">" : " ", r + 1,
-                  beta_text(state.betas[r]).c_str(), session.falls(r),
-                  session.fallen(r) ? "  (fallen)" : "");
+    const std::string note = r < static_cast<int>(state.notes.size()) ? state.notes[r] : "";
+    std::snprintf(line, sizeof line, "%s robot %d  %s  falls %d%s%s%s\n", selected ? ">" : " ",
+                  r + 1, beta_text(state.betas[r]).c_str(), session.falls(r),
+                  session.fallen(r) ? "  (fallen)" : "", note.empty() ? "" : "  ", note.c_str());
     text += line;
   }
   std::snprintf(line, sizeof line, "t %.1f s%s", session.time(), state.paused ? "  PAUSED" : "");
@@ -131,7 +143,7 @@ Renderer::Renderer(const mjModel* model, int width, int height) : impl_(std::mak
   mjv_defaultScene(&s.scene);
   mjr_defaultContext(&s.context);
   mjv_makeScene(s.model.get(), &s.scene, 4000);
-  mjr_makeContext(s.model.get(), &s.context, height < 600 ? mjFONTSCALE_100 : mjFONTSCALE_150);
+  mjr_makeContext(s.model.get(), &s.context, font_scale(height));
   s.camera.type = mjCAMERA_FREE;
   s.camera.distance = 4.0, s.camera.azimuth = 135, s.camera.elevation = -20;
 }
@@ -177,6 +189,7 @@ void Renderer::draw(PlaySession& session, const TeleopState& state, int width, i
   if (!state.overlay) return;
   mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, view, status_text(session, state).c_str(), nullptr,
               &s.context);
+  if (width < kMinFigureWidth) return;  // too narrow for the figure's axes and legend
   const auto dist = session.value_distribution(focus, state.betas[focus]);
   const std::string title = "value distribution, robot " + std::to_string(focus + 1) + ", " +
                             beta_text(state.betas[focus]);

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "dppo/eval/route_driver.h"
 #include "dppo/eval/timeline.h"
 #include "dppo/viz/renderer.h"
 
@@ -57,6 +58,8 @@ std::optional<Key> key_of(int glfw_key) {
       return Key::kFollow;
     case GLFW_KEY_H:
       return Key::kOverlay;
+    case GLFW_KEY_N:
+      return Key::kPlanner;
     case GLFW_KEY_ESCAPE:
       return Key::kQuit;
     default:
@@ -137,21 +140,41 @@ GLFWwindow* open_window(const ViewOptions& options, const std::string& title) {
   return window;
 }
 
+// A reset or a planner swap asked for by a key (or a timeline event).
+void handle_requests(PlaySession& session, RouteDriver* driver, TeleopState& state) {
+  if (state.reset_requested) {
+    session.reset(), state.reset_requested = false;
+    if (driver) driver->reset();
+  }
+  if (state.planner_toggle_requested && driver) {
+    for (int r = 0; r < driver->robots(); ++r) {
+      if (state.selected < 0 || state.selected == r) driver->toggle_planner(r);
+    }
+  }
+  state.planner_toggle_requested = false;
+}
+
 }  // namespace
 
 void run_viewer(const PlayOptions& options) {
-  SessionOptions session_options = options.view.session;
-  session_options.robots = view_robots(options.view);
+  ViewOptions view = options.view;
+  const auto driver = prepare_view_route(view);
+  if (driver && !options.timeline.empty()) {
+    throw std::invalid_argument("play: --timeline and --route: on a route the follower drives");
+  }
+  SessionOptions session_options = view.session;
+  session_options.robots = view_robots(view);
   PlaySession session(session_options);
   WindowState s;
-  s.teleop = initial_state(options.view, session.info());
+  s.teleop = initial_state(view, session.info());
+  std::vector<int> falls_seen;
   s.limits = teleop_limits(session.info().beta);
   Timeline timeline;  // none: no events
   if (!options.timeline.empty()) {
     timeline = load_timeline(options.timeline);
     check_timeline(timeline, session.robots(), s.limits);
   }
-  GLFWwindow* window = open_window(options.view, "dppo play: " + session.info().checkpoint);
+  GLFWwindow* window = open_window(view, "dppo play: " + session.info().checkpoint);
   {
     Renderer renderer(session.model(), 1, 1);
     s.renderer = &renderer;
@@ -169,12 +192,13 @@ void run_viewer(const PlayOptions& options) {
       const double dt = std::chrono::duration<double>(now - last).count();
       last = now;
       poll_gamepad(s, previous_pad, dt);
-      if (s.teleop.reset_requested) session.reset(), s.teleop.reset_requested = false;
+      handle_requests(session, driver.get(), s.teleop);
       lag = s.teleop.paused ? 0 : std::min(lag + dt, 0.2);  // never more than 10 steps behind
       while (lag >= session.policy_dt()) {
         const double t = session.time();
         s.teleop = apply_events(timeline, t, t + session.policy_dt(), s.teleop);
-        if (s.teleop.reset_requested) session.reset(), s.teleop.reset_requested = false;
+        handle_requests(session, driver.get(), s.teleop);
+        if (driver) drive_view(*driver, session, falls_seen, s.teleop);
         session.step(s.teleop);
         lag -= session.policy_dt();
       }

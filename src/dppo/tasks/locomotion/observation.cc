@@ -7,10 +7,6 @@ namespace dppo {
 
 namespace {
 
-// legged_gym's observation scales
-constexpr double kLinVelScale = 2.0, kAngVelScale = 0.25, kJointVelScale = 0.05;
-constexpr double kHeightScale = 5.0, kClip = 100.0;
-
 struct Writer {
   std::span<float> out;
   const NoiseConfig& noise;

@@ -13,6 +13,9 @@
 namespace dppo {
 
 constexpr int kProprioceptiveObs = 48;
+// legged_gym's observation scales (an observation is value x scale, clipped to +-kClip)
+constexpr double kLinVelScale = 2.0, kAngVelScale = 0.25, kJointVelScale = 0.05;
+constexpr double kHeightScale = 5.0, kClip = 100.0;
 constexpr int kScanX = 17, kScanY = 11;  // x -0.8..0.8, y -0.5..0.5, 0.1 m apart
 constexpr int kHeightScanPoints = kScanX * kScanY;
 

@@ -1,0 +1,65 @@
+#include "dppo/tasks/locomotion/deployment.h"
+
+#include <vector>
+
+#include "dppo/tasks/locomotion/observation.h"
+#include "dppo/tasks/locomotion/robot.h"
+
+namespace dppo {
+
+namespace {
+
+Json part(const char* name, int size, double scale, const char* meaning) {
+  return {{"name", name}, {"size", size}, {"scale", scale}, {"meaning", meaning}};
+}
+
+// The observation in column order, as write_observation writes it (observation.cc).
+Json observation_layout(bool height_scan) {
+  Json parts = Json::array();
+  parts.push_back(part("base_lin_vel", 3, kLinVelScale, "base linear velocity, base frame, m/s"));
+  parts.push_back(
+      part("base_ang_vel", 3, kAngVelScale, "base angular velocity, base frame, rad/s"));
+  parts.push_back(part("projected_gravity", 3, 1.0, "unit gravity vector in the base frame"));
+  parts.push_back(part("command_lin_vel", 2, kLinVelScale, "commanded vx, vy, base frame, m/s"));
+  parts.push_back(part("command_yaw_rate", 1, kAngVelScale, "commanded yaw rate, rad/s"));
+  parts.push_back(part("joint_pos", kNumJoints, 1.0, "joint angle - default_joint_pos, rad"));
+  parts.push_back(part("joint_vel", kNumJoints, kJointVelScale, "joint velocity, rad/s"));
+  parts.push_back(part("last_action", kNumJoints, 1.0, "the previous tick's action"));
+  if (height_scan) {
+    parts.push_back(part("height_scan", kHeightScanPoints, kHeightScale,
+                         "clip(base_z - 0.5 - terrain height, -1, 1) m on a yaw-aligned grid, "
+                         "x -0.8..0.8 (17 points), y -0.5..0.5 (11 points), x-major"));
+  }
+  parts.push_back(part("beta", 1, 1.0, "the risk parameter, the policy's separate input"));
+  return parts;
+}
+
+}  // namespace
+
+Json locomotion_deployment(const LocomotionConfig& config, bool height_scan) {
+  static const std::vector<std::string> joints = {"LF_HAA", "LF_HFE", "LF_KFE", "RF_HAA",
+                                                  "RF_HFE", "RF_KFE", "LH_HAA", "LH_HFE",
+                                                  "LH_KFE", "RH_HAA", "RH_HFE", "RH_KFE"};
+  const auto& pose = default_joint_angles();
+  const auto& c = config.control;
+  return {
+      {"robot", "ANYmal C (legged_gym's model, src/dppo/tasks/locomotion/anymal_c.xml)"},
+      {"joint_order", joints},
+      {"default_joint_pos", std::vector<double>(pose.begin(), pose.end())},
+      {"action", "joint position target = default_joint_pos + action_scale * action"},
+      {"action_scale", c.action_scale},
+      {"actuator", c.actuator == "pd" ? "PD: torque = kp (target - q) - kd dq, clipped to "
+                                        "+-torque_limit, at every physics step"
+                                      : "an actuator network (" + c.actuator_network + ")"},
+      {"kp", c.kp},
+      {"kd", c.kd},
+      {"torque_limit", c.torque_limit},
+      {"velocity_limit", c.velocity_limit},  // rad/s where the torque falls to 0; 0: none
+      {"control_dt", c.sim_dt * c.decimation},
+      {"physics_dt", c.sim_dt},
+      {"observation_clip", kClip},
+      {"observation", observation_layout(height_scan)},
+  };
+}
+
+}  // namespace dppo
