@@ -56,6 +56,7 @@ void add_train_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_config_command(CLI::App& app);
 void add_export_command(CLI::App& app);
+void add_export_scene_command(CLI::App& app);
 void add_play_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 void add_step_up_command(CLI::App& app);

@@ -43,9 +43,9 @@ bool rewrite_command(const CLI::App& app, std::vector<std::string>& args) {
 }  // namespace
 
 // SIGINT and SIGTERM keep their default action (end the process at once) in every command but
-// `train` (finishes its step, keeps its last checkpoint) and stepup, course and navigate (finish
-// the cell in progress, keep the finished rows as OUT.partial): what the others write is written
-// atomically, so ending them mid-way loses nothing.
+// `train` (finishes its step, keeps its last checkpoint) and eval, calibrate, stepup, course and
+// navigate (stop after the cell in progress, eval abandoning it; keep the finished rows as
+// OUT.partial): what the others write is written atomically, so ending them loses nothing.
 int main(int argc, char** argv) {
   dppo::ensure_openblas_coretype(argv);
   dppo::keep_freed_memory_for_reuse();
@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
   dppo::cli::add_eval_command(app);
   dppo::cli::add_config_command(app);
   dppo::cli::add_export_command(app);
+  dppo::cli::add_export_scene_command(app);
 #ifdef DPPO_WITH_VIZ
   dppo::cli::add_play_command(app);
   dppo::cli::add_record_command(app);

@@ -2,8 +2,8 @@
 """How the trials that did not get across ended (the critic issue's ramp stalls and the step-up's
 refusals): per row of `dppo course` / `dppo stepup --out` tables, the failures and the refusals
 that did not fall grouped by how they ended, with their share of the trials and mean forward
-speed. A trial slower than 0.1 m/s over its whole duration "stood" (it never walked off); the
-others are placed along the ramp (course) or by distance to the step (step-up).
+speed. A trial slower than 0.1 m/s over its whole duration "stood" (it never walked off), one
+that went back faster than that "backed away"; the others are placed along the ramp (course) or by distance to the step (step-up).
 
     experiments/course_failures.py results/locomotion_rough/wang_alive2/course_ramp.json [...]
 """
@@ -20,6 +20,8 @@ STEP_X = 1.0  # scenes.h: the step-up scene's step is 1 m ahead of its start
 
 def where(row, trial):
     x, y, _ = trial["end_position"]
+    if trial["mean_speed"] < -STOOD:
+        return "backed away"
     if trial["mean_speed"] < STOOD:
         return "stood"
     if "route" not in row:  # a step-up row
@@ -32,6 +34,8 @@ def where(row, trial):
 
 
 def describe(row, trials):
+    if trials is None:
+        return "not logged"
     groups = {}
     for trial in trials:
         if not trial["fell"]:
@@ -53,7 +57,7 @@ def main(paths):
                 sys.exit(f"{path}: no failed_trials (a table from before dppo logged them)")
             cell = row.get("route") or "%.2f m" % row["step_height"]
             print(f"| {path} | {cell} | {row['beta']:+.1f} | {row['refusal']:.3f} | "
-                  f"{describe(row, row['refused_trials'])} | {row['failure']:.3f} | "
+                  f"{describe(row, row.get('refused_trials'))} | {row['failure']:.3f} | "
                   f"{row['fell']:.3f} | {describe(row, row['failed_trials'])} |")
 
 

@@ -8,6 +8,8 @@
 
 #include "cli_run.h"
 #include "dppo/runner/metrics_log.h"
+#include "dppo/tasks/locomotion/robot.h"
+#include "dppo/tasks/locomotion/scenes.h"
 #include "test_policies.h"
 
 namespace {
@@ -425,6 +427,40 @@ TEST(Cli, AStoppedStepUpKeepsItsFinishedRowsAsPartial) {
   }();
   EXPECT_LT(rows, 50u);  // of 10 heights x 5 betas
   EXPECT_NE(dppo::testing::read_text(log).find("interrupted after"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// export-scene writes what MuJoCo itself loads: the course's height field as dppo simulates it
+// (the same heights, size and placement), the robot above the start with a "start" keyframe.
+TEST(Cli, ExportedScenesLoadInMuJoCoWithTheSimulatedTerrain) {
+  using namespace dppo;
+  const fs::path dir = dppo::testing::fresh_temp_dir("dppo_cli_scene");
+  fs::create_directories(dir);
+  const auto r = run("export-scene --scene course --out " + (dir / "course.xml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(dir / "course.hfield.bin"));
+  char error[500] = "";
+  mjModel* loaded = mj_loadXML((dir / "course.xml").c_str(), nullptr, error, sizeof error);
+  ASSERT_NE(loaded, nullptr) << error;
+  const PlayScene scene = make_play_scene("course", TerrainConfig{}, 1);
+  const MjModelPtr simulated = build_scene(&*scene.terrain, ControlConfig{});
+  ASSERT_EQ(loaded->nhfielddata, simulated->nhfielddata);
+  float worst = 0;
+  for (int k = 0; k < loaded->nhfielddata; ++k) {
+    worst = std::max(worst, std::abs(loaded->hfield_data[k] - simulated->hfield_data[k]));
+  }
+  EXPECT_LT(worst, 1e-6f);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(loaded->hfield_size[k], simulated->hfield_size[k], 1e-9);
+  const int floor = mj_name2id(loaded, mjOBJ_GEOM, "floor");
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(loaded->geom_pos[3 * floor + k], simulated->geom_pos[3 * floor + k], 1e-9);
+  }
+  ASSERT_EQ(loaded->nkey, 1);
+  EXPECT_NEAR(loaded->key_qpos[0], scene.start.x, 1e-9);
+  EXPECT_NEAR(loaded->key_qpos[2], scene.terrain->field.height_at(scene.start.x, 0) + 0.6, 1e-6);
+  EXPECT_NEAR(loaded->key_qpos[8], default_joint_angles()[1], 1e-9);
+  mj_deleteModel(loaded);
+  EXPECT_EQ(run("export-scene --scene course --out " + (dir / "x.obj").string()).exit_code, 1);
   fs::remove_all(dir);
 }
 

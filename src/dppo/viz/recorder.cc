@@ -1,5 +1,6 @@
 #include "dppo/viz/recorder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -10,6 +11,35 @@
 #include "dppo/viz/video_writer.h"
 
 namespace dppo::viz {
+
+namespace {
+
+// The overlay's font has a fixed size in pixels: a frame under this height is drawn an integer
+// factor larger and averaged down, so that the overlay keeps the share of the frame it has here.
+constexpr int kOverlayHeight = 480;
+
+// rgb (width x height) from the mean of each scale x scale block of big.
+void shrink(const std::vector<uint8_t>& big, int width, int height, int scale,
+            std::vector<uint8_t>& rgb) {
+  rgb.assign(static_cast<size_t>(width) * height * 3, 0);
+  const size_t big_row = static_cast<size_t>(width) * scale * 3;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      for (int c = 0; c < 3; ++c) {
+        int sum = 0;
+        for (int dy = 0; dy < scale; ++dy) {
+          for (int dx = 0; dx < scale; ++dx) {
+            sum += big[(y * scale + dy) * big_row + (x * scale + dx) * 3 + c];
+          }
+        }
+        rgb[(static_cast<size_t>(y) * width + x) * 3 + c] =
+            static_cast<uint8_t>((sum + scale * scale / 2) / (scale * scale));
+      }
+    }
+  }
+}
+
+}  // namespace
 
 int record(const RecordOptions& options) {
   ViewOptions view = options.view;
@@ -35,11 +65,12 @@ int record(const RecordOptions& options) {
   std::vector<int> falls_seen;
 
   const int width = view.width, height = view.height;
+  const int scale = view.overlay ? std::max(1, (kOverlayHeight + height - 1) / height) : 1;
   HeadlessGl gl;
-  Renderer renderer(session.model(), width, height);
+  Renderer renderer(session.model(), width * scale, height * scale);
   VideoWriter video(options.out, width, height, options.fps);
   const int frames = static_cast<int>(std::lround(timeline.duration * options.fps));
-  std::vector<uint8_t> rgb;
+  std::vector<uint8_t> rgb, big;
   double clock = 0;  // timeline time; the simulation follows it in policy steps
   for (int frame = 0; frame < frames; ++frame) {
     const double frame_time = static_cast<double>(frame) / options.fps;
@@ -50,8 +81,9 @@ int record(const RecordOptions& options) {
       session.step(state);
       clock += session.policy_dt();
     }
-    renderer.draw(session, state, width, height, true);
-    renderer.read_rgb(width, height, rgb);
+    renderer.draw(session, state, width * scale, height * scale, true);
+    renderer.read_rgb(width * scale, height * scale, scale > 1 ? big : rgb);
+    if (scale > 1) shrink(big, width, height, scale, rgb);
     video.write(rgb);
   }
   video.finish();

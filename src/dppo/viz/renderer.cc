@@ -34,11 +34,12 @@ void tint(mjvScene& scene, int from, double aversion) {
   }
 }
 
-void add_label(mjvScene& scene, const mjtNum* position, const std::string& text) {
+// `row` stacks the labels of robots that stand at one spot (a route's robots start together).
+void add_label(mjvScene& scene, const mjtNum* position, int row, const std::string& text) {
   if (scene.ngeom >= scene.maxgeom) return;
   mjvGeom& g = scene.geoms[scene.ngeom++];
   const mjtNum size[3] = {0.1, 0.1, 0.1};
-  const mjtNum pos[3] = {position[0], position[1], position[2] + 0.6};
+  const mjtNum pos[3] = {position[0], position[1], position[2] + 0.6 + 0.15 * row};
   mjv_initGeom(&g, mjGEOM_LABEL, size, pos, nullptr, nullptr);
   std::snprintf(g.label, sizeof g.label, "%s", text.c_str());
 }
@@ -98,17 +99,6 @@ void fill_figure(mjvFigure& f, const ValueDistribution& d, const std::string& ti
   f.range[1][0] = 0, f.range[1][1] = 1;
 }
 
-constexpr int kMinFigureWidth = 480;  // px of frame below which the value figure is left out
-
-// The overlay's font grows with the frame, so that its text keeps a similar share of it (a frame
-// under 400 px high gets half-size text).
-int font_scale(int height) {
-  if (height < 400) return mjFONTSCALE_50;
-  if (height < 600) return mjFONTSCALE_100;
-  if (height < 1200) return mjFONTSCALE_150;
-  return mjFONTSCALE_200;
-}
-
 std::string status_text(const PlaySession& session, const TeleopState& state) {
   const auto& info = session.info();
   char line[256];
@@ -143,7 +133,7 @@ Renderer::Renderer(const mjModel* model, int width, int height) : impl_(std::mak
   mjv_defaultScene(&s.scene);
   mjr_defaultContext(&s.context);
   mjv_makeScene(s.model.get(), &s.scene, 4000);
-  mjr_makeContext(s.model.get(), &s.context, font_scale(height));
+  mjr_makeContext(s.model.get(), &s.context, height < 600 ? mjFONTSCALE_100 : mjFONTSCALE_150);
   s.camera.type = mjCAMERA_FREE;
   s.camera.distance = 4.0, s.camera.azimuth = 135, s.camera.elevation = -20;
 }
@@ -181,7 +171,8 @@ void Renderer::draw(PlaySession& session, const TeleopState& state, int width, i
     tint(s.scene, from, risk_aversion(metric, state.betas[r]));
   }
   for (int r = 0; r < session.robots(); ++r) {
-    add_label(s.scene, session.data(r)->qpos, beta_text(state.betas[r]));
+    add_label(s.scene, session.data(r)->qpos, r,
+              std::to_string(r + 1) + ": " + beta_text(state.betas[r]));
   }
   mjr_setBuffer(offscreen ? mjFB_OFFSCREEN : mjFB_WINDOW, &s.context);
   const mjrRect view{0, 0, width, height};
@@ -189,7 +180,6 @@ void Renderer::draw(PlaySession& session, const TeleopState& state, int width, i
   if (!state.overlay) return;
   mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, view, status_text(session, state).c_str(), nullptr,
               &s.context);
-  if (width < kMinFigureWidth) return;  // too narrow for the figure's axes and legend
   const auto dist = session.value_distribution(focus, state.betas[focus]);
   const std::string title = "value distribution, robot " + std::to_string(focus + 1) + ", " +
                             beta_text(state.betas[focus]);

@@ -1,6 +1,8 @@
 #include "dppo/tasks/locomotion/robot.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -28,7 +30,9 @@ void replace_once(std::string& text, const std::string& marker, const std::strin
 }
 
 // The floor line of the model file becomes a height field spanning the terrain.
-std::string scene_xml(const Terrain* terrain, const ControlConfig& control) {
+// hfield_file: the height field's data from that file (export_scene_xml), not set after loading
+std::string scene_xml(const Terrain* terrain, const ControlConfig& control,
+                      const std::string& hfield_file = "") {
   std::string xml = robot_xml();
   std::ostringstream timestep;
   timestep << "timestep=\"" << control.sim_dt << "\"";
@@ -38,8 +42,14 @@ std::string scene_xml(const Terrain* terrain, const ControlConfig& control) {
   const double half_x = 0.5 * (f.nx - 1) * f.resolution, half_y = 0.5 * (f.ny - 1) * f.resolution;
   const double elevation = std::max(1e-3f, f.max_height() - f.min_height());
   std::ostringstream asset, geom;
-  asset << "<hfield name=\"terrain\" nrow=\"" << f.ny << "\" ncol=\"" << f.nx << "\" size=\""
-        << half_x << " " << half_y << " " << elevation << " 1\"/>\n    <!-- terrain assets -->";
+  asset << "<hfield name=\"terrain\" ";
+  if (hfield_file.empty()) {
+    asset << "nrow=\"" << f.ny << "\" ncol=\"" << f.nx << "\"";
+  } else {
+    asset << "file=\"" << hfield_file << "\"";
+  }
+  asset << " size=\"" << half_x << " " << half_y << " " << elevation
+        << " 1\"/>\n    <!-- terrain assets -->";
   geom << "<geom name=\"floor\" type=\"hfield\" hfield=\"terrain\" pos=\"" << f.x0 + half_x << " "
        << f.y0 + half_y << " " << f.min_height()
        << "\" contype=\"1\" conaffinity=\"0\" friction=\"1 0.005 0.0001\" material=\"grid\" "
@@ -51,6 +61,37 @@ std::string scene_xml(const Terrain* terrain, const ControlConfig& control) {
 }
 
 }  // namespace
+
+std::string export_scene_xml(const Terrain* terrain, const ControlConfig& control,
+                             const std::array<double, 4>& base, const std::string& hfield_file) {
+  std::string xml = scene_xml(terrain, control, hfield_file);
+  const double x = base[0], y = base[1], z = base[2] + 0.6, yaw = base[3];
+  std::ostringstream body, key;
+  body.precision(9), key.precision(9);
+  body << "<body name=\"base\" pos=\"" << x << " " << y << " " << z << "\" quat=\""
+       << std::cos(0.5 * yaw) << " 0 0 " << std::sin(0.5 * yaw) << "\">";
+  replace_once(xml, "<body name=\"base\" pos=\"0 0 0.6\">", body.str());
+  key << "  <keyframe>\n    <key name=\"start\" qpos=\"" << x << " " << y << " " << z << " "
+      << std::cos(0.5 * yaw) << " 0 0 " << std::sin(0.5 * yaw);
+  for (double angle : default_joint_angles()) key << " " << angle;
+  key << "\"/>\n  </keyframe>\n</mujoco>";
+  replace_once(xml, "</mujoco>", key.str());
+  return xml;
+}
+
+std::string hfield_file_bytes(const HeightField& f) {
+  std::string bytes(8 + 4 * f.heights.size(), '\0');
+  const int32_t rows = f.ny, cols = f.nx;
+  std::memcpy(bytes.data(), &rows, 4);
+  std::memcpy(bytes.data() + 4, &cols, 4);
+  const float low = f.min_height();
+  const float span = std::max(1e-3f, f.max_height() - low);  // scene_xml's elevation
+  for (size_t k = 0; k < f.heights.size(); ++k) {
+    const float h = (f.heights[k] - low) / span;
+    std::memcpy(bytes.data() + 8 + 4 * k, &h, 4);
+  }
+  return bytes;
+}
 
 MjModelPtr build_scene(const Terrain* terrain, const ControlConfig& control) {
   MjModelPtr model = load_model_from_string(scene_xml(terrain, control), "anymal_c");

@@ -24,6 +24,15 @@ const std::string& robot_xml();
 // The robot on `terrain` (a height field), or on a flat plane where terrain is null.
 MjModelPtr build_scene(const Terrain* terrain, const ControlConfig& control);
 
+// The same scene as a MuJoCo XML file for MuJoCo's own tools (`simulate`), with the base 0.6 m
+// above the ground at base = (x, y, ground height, yaw) and a keyframe "start" there in the
+// default pose; the height field's data in `hfield_file` (a path relative to the XML), written
+// as hfield_file_bytes: MuJoCo's binary height-field format (int32 rows, int32 columns, float32
+// heights in [0, 1] of the elevation, row-major from -y).
+std::string export_scene_xml(const Terrain* terrain, const ControlConfig& control,
+                             const std::array<double, 4>& base, const std::string& hfield_file);
+std::string hfield_file_bytes(const HeightField& field);
+
 // What each geom is, for reading contacts.
 enum class GeomKind : int8_t { kOther, kTerrain, kFoot, kPenalized, kBase };
 struct RobotIndex {
