@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "dppo/algo/algorithm_traits.h"
 #include "dppo/algo/make_algorithm.h"
 #include "dppo/config/config_file.h"
 #include "dppo/eval/risk_sweep.h"
@@ -54,6 +55,30 @@ void set_constant_output(const torch::nn::Sequential& net, const std::vector<flo
 Transitions random_batch(int64_t n, torch::Generator& g) {
   return {torch::randn({n, kObs}, g), 2 * torch::rand({n, kActions}, g) - 1, torch::randn({n}, g),
           torch::zeros({n}), torch::randn({n, kObs}, g)};
+}
+
+// Every algorithm has its row, and the row decides what it gets: a squashed actor exactly for the
+// off-policy ones, and the critic kind validation asks of it.
+TEST(AlgorithmTraits, EveryAlgorithmHasARowThatDecidesItsActorAndCritic) {
+  EnvSpec spec;
+  spec.num_obs = 4, spec.num_actions = 2, spec.beta_column = 3;
+  for (const auto& [kind, name] : kAlgorithmNames.entries) {
+    const AlgorithmTraits& traits = algorithm_traits(kind);
+    TrainConfig config;
+    config.algorithm = kind;
+    EXPECT_EQ(policy_shape(config, spec).action_limit > 0, traits.off_policy) << name;
+    for (const CriticKind critic : {CriticKind::kExpected, CriticKind::kQuantile}) {
+      config.critic.kind = critic;
+      const bool accepted = !traits.critic || *traits.critic == critic;
+      if (accepted) {
+        EXPECT_NO_THROW(validate(config)) << name;
+      } else {
+        EXPECT_THROW(validate(config), ConfigError) << name;
+      }
+    }
+  }
+  EXPECT_FALSE(algorithm_traits(AlgorithmKind::kPpo).off_policy);
+  EXPECT_TRUE(algorithm_traits(AlgorithmKind::kDsac).off_policy);
 }
 
 TEST(SquashedGaussian, LogProbIsTheDensityOfTheTanhOfTheGaussian) {

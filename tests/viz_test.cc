@@ -93,6 +93,41 @@ TEST(Record, ARouteIsRecordedForItsTimeLimit) {
   EXPECT_FALSE(fs::exists(dir / "png" / "frame_00006.png"));
 }
 
+// The share of a frame's pixels the overlay changes: with and without it, one frame each.
+double overlay_share(const fs::path& dir, int width, int height) {
+  std::vector<std::vector<uint8_t>> frames;
+  for (const char* overlay : {"", " --no-overlay"}) {
+    const auto out = dir / (std::to_string(height) + (*overlay ? "_off" : "_on"));
+    const auto r = run_cli("record --checkpoint " + flat_checkpoint().string() + overlay +
+                           " --duration 0.04 --fps 25 --width " + std::to_string(width) +
+                           " --height " + std::to_string(height) + " --out " + out.string() + "/");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const auto raw = out / "frame.rgb";
+    run_shell("ffmpeg -v error -y -i " + (out / "frame_00001.png").string() +
+              " -f rawvideo -pix_fmt rgb24 " + raw.string());
+    std::ifstream file(raw, std::ios::binary);
+    frames.emplace_back(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+  }
+  if (frames[0].size() != frames[1].size() || frames[0].empty()) return -1;
+  size_t changed = 0;
+  for (size_t p = 0; p < frames[0].size(); p += 3) {
+    changed += frames[0][p] != frames[1][p] || frames[0][p + 1] != frames[1][p + 1] ||
+               frames[0][p + 2] != frames[1][p + 2];
+  }
+  return 3.0 * changed / frames[0].size();
+}
+
+// MuJoCo's overlay font has a fixed pixel size: a small frame keeps the overlay's share of a
+// 480-line one (drawn larger, averaged down) instead of being covered by it.
+TEST(Record, TheOverlayKeepsItsShareOfSmallFrames) {
+  const auto dir = fs::temp_directory_path() / ("dppo_viz_overlay_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const double large = overlay_share(dir, 640, 480), small = overlay_share(dir, 160, 120);
+  ASSERT_GT(large, 0.0);
+  EXPECT_LT(small, 1.5 * large + 0.05) << "160 x 120: " << small << ", 640 x 480: " << large;
+  fs::remove_all(dir);
+}
+
 TEST(Record, BadInputGivesAClearMessage) {
   const auto dir = fs::temp_directory_path() / "dppo_viz_bad";
   fs::create_directories(dir);

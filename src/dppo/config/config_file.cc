@@ -12,6 +12,7 @@
 #include <variant>
 #include <vector>
 
+#include "dppo/algo/algorithm_traits.h"
 #include "dppo/config/toml_guard.h"
 #include "dppo/tasks/task_configs.h"
 #include "dppo/util/edit_distance.h"
@@ -254,16 +255,17 @@ void apply_override(TrainConfig& config, std::string_view assignment) {
 
 namespace {
 
-// SAC learns an expected Q, DSAC a quantile one: the critic kind must say the same.
+// The critic kind an algorithm needs (SAC an expected Q, DSAC a quantile one), and a replay
+// buffer that holds a batch.
 void validate_algorithm(const TrainConfig& config) {
-  const bool sac = config.algorithm == AlgorithmKind::kSac;
-  const bool dsac = config.algorithm == AlgorithmKind::kDsac;
-  if ((sac && config.critic.distributional()) || (dsac && !config.critic.distributional())) {
+  const AlgorithmTraits& traits = algorithm_traits(config.algorithm);
+  if (traits.critic && *traits.critic != config.critic.kind) {
     throw ConfigError(std::string("config: key 'critic.kind': algorithm = \"") +
                       std::string(kAlgorithmNames.name(config.algorithm)) +
-                      "\" needs critic.kind = \"" + (sac ? "expected" : "quantile") + "\"");
+                      "\" needs critic.kind = \"" +
+                      std::string(kCriticKindNames.name(*traits.critic)) + "\"");
   }
-  if ((sac || dsac) && config.sac.batch_size > config.sac.replay_size) {
+  if (traits.off_policy && config.sac.batch_size > config.sac.replay_size) {
     throw ConfigError("config: key 'sac.batch_size': larger than sac.replay_size");
   }
 }
@@ -286,7 +288,7 @@ void validate(const TrainConfig& config) {
     throw ConfigError(message.str());
   }
   const long samples = static_cast<long>(config.env.num_envs) * config.runner.steps_per_env;
-  if (config.algorithm == AlgorithmKind::kPpo && config.ppo.minibatches > samples) {
+  if (!algorithm_traits(config.algorithm).off_policy && config.ppo.minibatches > samples) {
     throw ConfigError("config: key 'ppo.minibatches': " + std::to_string(config.ppo.minibatches) +
                       " minibatches of a rollout of " + std::to_string(samples) +
                       " samples (env.num_envs x runner.steps_per_env) would leave some empty: at "
@@ -301,7 +303,7 @@ std::string to_toml(const TrainConfig& config, TomlSections sections) {
   TrainConfig copy = config;
   std::ostringstream out;
   std::string section;
-  const bool sac = config.algorithm != AlgorithmKind::kPpo;
+  const bool sac = algorithm_traits(config.algorithm).off_policy;
   const auto unused = [&](const std::string& table) {
     return sections == TomlSections::kUsed &&
            (section_use(table, config.task) == SectionUse::kOtherTask || (table == "sac" && !sac));

@@ -14,8 +14,9 @@ namespace dppo::viz {
 
 namespace {
 
-// The overlay's font has a fixed size in pixels: a frame under this height is drawn an integer
-// factor larger and averaged down, so that the overlay keeps the share of the frame it has here.
+// MuJoCo's fonts (the overlay, the robots' labels) have a fixed size in pixels: a frame under
+// this height is drawn an integer factor larger and averaged down, so that its text keeps the
+// share of the frame it has here.
 constexpr int kOverlayHeight = 480;
 
 // rgb (width x height) from the mean of each scale x scale block of big.
@@ -65,7 +66,7 @@ int record(const RecordOptions& options) {
   std::vector<int> falls_seen;
 
   const int width = view.width, height = view.height;
-  const int scale = view.overlay ? std::max(1, (kOverlayHeight + height - 1) / height) : 1;
+  const int scale = std::max(1, (kOverlayHeight + height - 1) / height);
   HeadlessGl gl;
   Renderer renderer(session.model(), width * scale, height * scale);
   VideoWriter video(options.out, width, height, options.fps);
