@@ -165,15 +165,18 @@ void add_train_command(CLI::App& app) {
                    "start N local ranks of one data-parallel run (each with its own envs and "
                    "--threads); for several machines set RANK, WORLD_SIZE, MASTER_ADDR, "
                    "MASTER_PORT as for torchrun (README: Training on several machines)")
-      ->check(CLI::Range(1, 1024));
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
   command
       ->add_option("--timeout", args->timeout_s,
                    "seconds a rank waits for the others in a collective before it names the "
                    "lost rank and exits")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   command->add_option("--eval-episodes", args->eval_episodes,
                       "after training, print the risk-sweep table over this many episodes "
-                      "per beta and write it to DIR/risk_table.json (0 = skip)");
+                      "per beta and write it to DIR/risk_table.json (0 = skip)")
+      ->capture_default_str();
   command->callback([args] { run_command([&] { return run_train(*args); }); });
 }
 
