@@ -3,8 +3,10 @@
 experiments/critic_training.sh (results/critic_training/VARIANT/seedN/step_up.json and
 checkpoints/step_up_N.json) beside the start they were fine-tuned from:
     experiments/critic_training_table.py VARIANT [START_TABLE]
-START_TABLE: default results/critic_calibration/alive2_1575/step_up.json (the start's critic
-probes) or, without it, results/locomotion_rough/wang_alive2/step_up.json.
+START_TABLE (the reference row): default results/critic_calibration/alive2_1575/step_up.json
+(the fine-tunes' start, with its critic probes) or, without it,
+results/locomotion_rough/wang_alive2/step_up.json; for a run from scratch, e.g. the shipped
+policy's results/critic_calibration/shipped_wang/step_up.json.
 Per table: at 41 cm the refusal / fell / success at beta -1.5 / 0 / +1.5, success at 27 cm, the
 critic's calibration error 0.5 m before the 41 cm edge (beta 0) and the share of realised returns
 below its 5% quantile there, and the averse premium (neutral mean minus the Wang +1.5 value, 0.6 m
@@ -65,7 +67,8 @@ def main():
     print("| policy | 41 cm refusal | 41 cm fell | 41 cm success | 27 cm success | "
           "calibration error, 41 cm, 0.5 m before | below q5% | premium 41 - 10 cm |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- |")
-    print(line("start (alive x2, 1575)", json.load(open(start))))
+    label = "reference " + os.path.dirname(start).replace("results/", "")
+    print(line(label, json.load(open(start))))
     for folder in sorted(glob.glob(f"results/critic_training/{variant}/seed*")):
         seed = os.path.basename(folder)
         tables = glob.glob(os.path.join(folder, "checkpoints", "step_up_*.json"))

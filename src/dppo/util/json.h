@@ -1,5 +1,5 @@
-// JSON for everything dppo writes or reads as JSON (nlohmann/json), except the dependency-free
-// runtime header, which parses its own small metadata format.
+// JSON for everything dppo writes or reads as JSON (nlohmann/json). The dependency-free runtime
+// (runtime/policy_runtime.h) carries an export's metadata as JSON text without parsing it.
 #pragma once
 
 #include <nlohmann/json.hpp>
