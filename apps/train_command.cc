@@ -173,9 +173,10 @@ void add_train_command(CLI::App& app) {
                    "lost rank and exits")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  command->add_option("--eval-episodes", args->eval_episodes,
-                      "after training, print the risk-sweep table over this many episodes "
-                      "per beta and write it to DIR/risk_table.json (0 = skip)")
+  command
+      ->add_option("--eval-episodes", args->eval_episodes,
+                   "after training, print the risk-sweep table over this many episodes "
+                   "per beta and write it to DIR/risk_table.json (0 = skip)")
       ->capture_default_str();
   command->callback([args] { run_command([&] { return run_train(*args); }); });
 }

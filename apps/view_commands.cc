@@ -89,8 +89,9 @@ void add_play_command(CLI::App& app) {
   auto args = std::make_shared<ViewArgs>();
   auto play = std::make_shared<viz::PlayOptions>();
   add_view_options(*command, *args);
-  command->add_option("--quit-after", play->quit_after,
-                      "close after this many simulated seconds (0: when the window closes)")
+  command
+      ->add_option("--quit-after", play->quit_after,
+                   "close after this many simulated seconds (0: when the window closes)")
       ->capture_default_str();
   command->add_option("--timeline", play->timeline,
                       "timeline TOML file of command and beta changes (as record's), applied as "

@@ -111,10 +111,6 @@ void RouteDriver::drive(int r, const PlaySession& session, TeleopState& state) {
   tails_[r] = lower_tail(quantiles, kTraceAlpha);
 }
 
-void RouteDriver::drive_all(const PlaySession& session, TeleopState& state) {
-  for (int r = 0; r < robots(); ++r) drive(r, session, state);
-}
-
 std::string RouteDriver::explain(int robot) const {
   if (done(robot)) return active_spec(robot).name + ": at the goal";
   const std::string why = planners_[robot]->reason();

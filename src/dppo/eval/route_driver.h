@@ -44,7 +44,6 @@ class RouteDriver {
   // Before a policy step: the robot's command from its follower and, unless it has reached the
   // goal (then it stands), its beta from its planner, read from the critic at the robot's state.
   void drive(int robot, const PlaySession& session, TeleopState& state);
-  void drive_all(const PlaySession& session, TeleopState& state);
 
   int robots() const { return static_cast<int>(followers_.size()); }
   bool done(int robot) const { return followers_[robot].done(); }

@@ -29,6 +29,11 @@ void replace_once(std::string& text, const std::string& marker, const std::strin
   text.replace(at, marker.size(), with);
 }
 
+// m between the height field's lowest and highest points (MuJoCo's elevation; at least 1 mm)
+float elevation_of(const HeightField& f) {
+  return std::max(1e-3f, f.max_height() - f.min_height());
+}
+
 // The floor line of the model file becomes a height field spanning the terrain.
 // hfield_file: the height field's data from that file (export_scene_xml), not set after loading
 std::string scene_xml(const Terrain* terrain, const ControlConfig& control,
@@ -40,7 +45,7 @@ std::string scene_xml(const Terrain* terrain, const ControlConfig& control,
   if (!terrain) return xml;
   const HeightField& f = terrain->field;
   const double half_x = 0.5 * (f.nx - 1) * f.resolution, half_y = 0.5 * (f.ny - 1) * f.resolution;
-  const double elevation = std::max(1e-3f, f.max_height() - f.min_height());
+  const double elevation = elevation_of(f);
   std::ostringstream asset, geom;
   asset << "<hfield name=\"terrain\" ";
   if (hfield_file.empty()) {
@@ -65,14 +70,15 @@ std::string scene_xml(const Terrain* terrain, const ControlConfig& control,
 std::string export_scene_xml(const Terrain* terrain, const ControlConfig& control,
                              const std::array<double, 4>& base, const std::string& hfield_file) {
   std::string xml = scene_xml(terrain, control, hfield_file);
-  const double x = base[0], y = base[1], z = base[2] + 0.6, yaw = base[3];
+  const double x = base[0], y = base[1], z = base[2] + 0.6;
+  const double qw = std::cos(0.5 * base[3]), qz = std::sin(0.5 * base[3]);  // yaw about +z
   std::ostringstream body, key;
   body.precision(9), key.precision(9);
-  body << "<body name=\"base\" pos=\"" << x << " " << y << " " << z << "\" quat=\""
-       << std::cos(0.5 * yaw) << " 0 0 " << std::sin(0.5 * yaw) << "\">";
+  body << "<body name=\"base\" pos=\"" << x << " " << y << " " << z << "\" quat=\"" << qw << " 0 0 "
+       << qz << "\">";
   replace_once(xml, "<body name=\"base\" pos=\"0 0 0.6\">", body.str());
-  key << "  <keyframe>\n    <key name=\"start\" qpos=\"" << x << " " << y << " " << z << " "
-      << std::cos(0.5 * yaw) << " 0 0 " << std::sin(0.5 * yaw);
+  key << "  <keyframe>\n    <key name=\"start\" qpos=\"" << x << " " << y << " " << z << " " << qw
+      << " 0 0 " << qz;
   for (double angle : default_joint_angles()) key << " " << angle;
   key << "\"/>\n  </keyframe>\n</mujoco>";
   replace_once(xml, "</mujoco>", key.str());
@@ -84,8 +90,7 @@ std::string hfield_file_bytes(const HeightField& f) {
   const int32_t rows = f.ny, cols = f.nx;
   std::memcpy(bytes.data(), &rows, 4);
   std::memcpy(bytes.data() + 4, &cols, 4);
-  const float low = f.min_height();
-  const float span = std::max(1e-3f, f.max_height() - low);  // scene_xml's elevation
+  const float low = f.min_height(), span = elevation_of(f);
   for (size_t k = 0; k < f.heights.size(); ++k) {
     const float h = (f.heights[k] - low) / span;
     std::memcpy(bytes.data() + 8 + 4 * k, &h, 4);
