@@ -9,8 +9,8 @@
 #       checkpoint and the last at the neutral beta (deterministic actions, the original reward;
 #       STOCHASTIC=1: the last checkpoint with actions drawn as in training, itN_sampled.json)
 #   experiments/algorithm_comparison.sh sweep  TERRAIN [METHOD...]  the risk sweep of the last
-#       checkpoint at the method's betas (experiment B, the paper's Figure 5): METHOD_seedS.json
-#       beside the seeds, EPISODES episodes per beta (on rough terrain one robot per tile)
+#       checkpoint at the method's betas (experiment B, the paper's Figure 5): METHOD/seedS/
+#       risk_table.json, EPISODES episodes per beta (on rough terrain one robot per tile)
 #   experiments/algorithm_comparison.sh save   TERRAIN [METHOD...]  keep runs stopped midway
 #   experiments/algorithm_comparison.sh table  TERRAIN              the comparison table
 # TERRAIN: flat | rough (configs/TERRAIN/METHOD.toml). METHOD defaults to dppo ppo dsac.
@@ -88,7 +88,7 @@ eval_one() {  # learning curve of the evaluation return: every numbered checkpoi
 sweep_one() {  # the risk sweep (every beta the method reports) of the last checkpoint
   local method="$1" seed="$2"
   local run="$runs/$method/seed$seed" keep="$kept/$method/seed$seed"
-  local table="$kept/$method/${method}_seed$seed.json"  # named for the report's groups
+  local table="$keep/risk_table.json"
   restore_run "$run" "$keep"
   [ -f "$table" ] && return 0
   $dppo eval --checkpoint "$run/latest.pt" "${eval_options[@]}" --out "$table.tmp" > /dev/null

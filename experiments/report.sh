@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The figures of README and docs/: scripts/report.py over what results/ keeps, one report per experiment:
-#   results/report/risky_bridge/  the ten risky_bridge seeds, the baselines and the critic's calibration
+#   results/report/risky_bridge/  the risk testbed: DPPO-Wang's ten seeds, the baselines and the
+#                                 critic's calibration (results/risk_testbed/{wang,cvar,ppo})
 #   results/report/rough/         the rough-terrain quadruped runs, one group per method, and their
 #                                 tables once evaluated
 #   results/report/weak_robot/    the refusal on a weaker robot (experiments/weak_robot.sh)
@@ -34,7 +35,7 @@ report() {
 }
 rm -rf "$root"
 report "$root/risky_bridge" "dppo: risky_bridge (DPPO-Wang on 10 seeds, DPPO-CVaR, PPO)" \
-  results/risky_bridge_seeds results/risky_bridge_baselines results/calibration/risky_bridge_wang.json
+  results/risk_testbed/{wang,cvar,ppo}
 report "$root/rough" "dppo: the quadruped on rough terrain" results/locomotion_rough
 report "$root/weak_robot" "dppo: the alive-x2 policy (80 N m) and its fine-tunes on a 45 N m robot" \
   results/locomotion_rough/wang_alive2 results/locomotion_rough/weak_t45 \

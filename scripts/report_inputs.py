@@ -59,7 +59,7 @@ class Run:
 
 
 def separate_tasks(runs):
-    """Runs named alike but of different tasks (risky_bridge_seeds/wang_seed1 and
+    """Runs named alike but of different tasks (risk_testbed/wang/seed1 and
     locomotion_rough/wang) are different groups: 'wang (risky_bridge)', 'wang (locomotion_rough)'."""
     tasks = {}
     for run in runs:
@@ -110,7 +110,8 @@ def table_kind(rows):
 
 
 def discover(paths):
-    """Runs and tables under the given files and directories (directories searched two deep)."""
+    """Runs and tables under the given files and directories (directories searched two deep, and
+    a seed's directory, METHOD/seedN, whatever its depth: results/EXPERIMENT/METHOD/seedN/)."""
     runs, tables = [], []
 
     def visit(path, depth):
@@ -118,7 +119,7 @@ def discover(paths):
             metrics = os.path.join(path, "metrics.jsonl")
             if os.path.exists(metrics):
                 runs.append(Run(run_name(path), metrics))
-            if depth < 2:
+            if depth < 2 or not group_of(os.path.basename(os.path.normpath(path))):
                 for entry in sorted(os.listdir(path)):
                     if entry != "metrics.jsonl":
                         visit(os.path.join(path, entry), depth + 1)

@@ -65,7 +65,7 @@ def main(source, work):
               open(course, "w"))
     out = os.path.join(work, "report")
     subprocess.run(["/usr/bin/python3", os.path.join(source, "scripts", "report.py"),
-                    os.path.join(source, "results", "risky_bridge_seeds"), *step_ups, course,
+                    os.path.join(source, "results", "risk_testbed", "wang"), *step_ups, course,
                     "--out", out], check=True)
     page = "file://" + os.path.join(out, "index.html")
     for figure in ("training.png", "training_time.png", "risk_sweep.png", "step_up.png",

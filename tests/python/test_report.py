@@ -19,9 +19,9 @@ def write_run(directory, task, returns, quote='"'):
 
 def test_runs_of_one_name_and_two_tasks_are_two_groups(tmp_path):
     for seed in (1, 2):
-        write_run(tmp_path / "risky_bridge_seeds" / ("wang_seed%d" % seed), "risky_bridge", [1, 2])
+        write_run(tmp_path / "risk_testbed" / "wang" / ("seed%d" % seed), "risky_bridge", [1, 2])
     write_run(tmp_path / "locomotion_rough" / "wang", "locomotion_rough", [5, 6])
-    runs, _ = report_inputs.discover([str(tmp_path / "risky_bridge_seeds"),
+    runs, _ = report_inputs.discover([str(tmp_path / "risk_testbed" / "wang"),
                                       str(tmp_path / "locomotion_rough")])
     groups = report_inputs.by_group(runs)
     assert sorted(groups) == ["wang (locomotion_rough)", "wang (risky_bridge)"]
@@ -33,3 +33,19 @@ def test_seeds_of_one_task_stay_one_group(tmp_path):
         write_run(tmp_path / ("wang_seed%d" % seed), "risky_bridge", [1, 2], "'" if seed == 2 else '"')
     runs, _ = report_inputs.discover([str(tmp_path)])
     assert list(report_inputs.by_group(runs)) == ["wang"]
+
+
+def test_the_kept_layout_names_runs_and_tables_by_method_and_seed(tmp_path):
+    """results/EXPERIMENT/METHOD/seedN/: the run and its table three deep are found, named
+    METHOD_seedN, and the seeds of a method are one group."""
+    risk_row = {"beta": 0.0, "mean_return": 1.0, "algorithm": "dppo_wang"}
+    for seed in (1, 2):
+        seed_dir = tmp_path / "comparison" / "dppo_wang" / ("seed%d" % seed)
+        write_run(seed_dir, "locomotion_rough", [1, 2])
+        (seed_dir / "risk_table.json").write_text(json.dumps([risk_row]))
+        (seed_dir / "eval").mkdir()  # a seed's own subfolders are not searched
+        (seed_dir / "eval" / "it10.json").write_text(json.dumps([risk_row]))
+    runs, tables = report_inputs.discover([str(tmp_path / "comparison")])
+    assert sorted(r.name for r in runs) == ["dppo_wang_seed1", "dppo_wang_seed2"]
+    assert sorted(t.name for t in tables) == ["dppo_wang_seed1", "dppo_wang_seed2"]
+    assert list(report_inputs.by_group(runs)) == ["dppo_wang"]
