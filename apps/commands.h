@@ -13,15 +13,17 @@
 
 namespace dppo::cli {
 
-// Options that build a TrainConfig: --task, --config FILE, --set key=value (repeatable).
+// Options that build a TrainConfig: --task, --config FILE (repeatable: a terrain's file, then a
+// method's), --set key=value (repeatable).
 struct ConfigOptions {
   std::string task;
-  std::string config_file;
+  std::vector<std::string> config_files;
   std::vector<std::string> overrides;
   int threads = 0;
 
   void add_to(CLI::App& command);
-  // defaults < base_file (if any) < --config < --set < --task < --threads; validated
+  // defaults < base_file (if any) < each --config in order < --set < --task < --threads;
+  // validated
   TrainConfig resolve(const std::string& base_file = "") const;
   TrainConfig resolve(TrainConfig base) const;  // from `base` instead of a base file
 };

@@ -18,9 +18,13 @@ void ConfigOptions::add_to(CLI::App& command) {
   std::string tasks;
   for (const auto& t : task_names()) tasks += (tasks.empty() ? "" : ", ") + t;
   command.add_option("--task", task, "task to use (" + tasks + "); overrides the config's task");
-  command.add_option("--config", config_file,
-                     "TOML config file (see `dppo config`). The tested recipes are configs/*.toml "
-                     "(e.g. configs/risky_bridge_wang.toml); without one, the built-in defaults");
+  command
+      .add_option("--config", config_files,
+                  "TOML config file (see `dppo config`), or several applied in order (e.g. "
+                  "--config configs/locomotion_rough.toml --config configs/methods/ppo.toml). "
+                  "The tested recipes are configs/*.toml; without one, the built-in defaults")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   command.add_option("--set", overrides, "override one key, e.g. --set ppo.learning_rate=3e-4")
       ->take_all();
   command.add_option("--threads", threads,
@@ -35,7 +39,7 @@ TrainConfig ConfigOptions::resolve(const std::string& base_file) const {
 }
 
 TrainConfig ConfigOptions::resolve(TrainConfig config) const {
-  if (!config_file.empty()) apply_config_file(config, config_file);
+  for (const auto& file : config_files) apply_config_file(config, file);
   for (const auto& o : overrides) apply_override(config, o);
   if (!task.empty()) config.task = task;
   check_task(config.task);

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end training speed (collection + update) of DPPO-Wang on rough terrain under two physics
-# settings, alternated ROUNDS times on the same machine: configs/rough/dppo_wang.toml (the model
-# file's elliptic cones) and configs/rough/dppo_wang_pyramidal.toml; env steps per second over
+# settings, alternated ROUNDS times on the same machine: configs/locomotion_rough.toml (DPPO-Wang,
+# the model file's elliptic cones) and configs/rough/dppo_wang_pyramidal.toml; env steps per second over
 # iterations 2..ITERATIONS of fresh runs, from their own metrics (start-up and the first update
 # left out), and the update's share of the time.
 #   [DPPO=binary] bench/physics_e2e.sh [ITERATIONS=5] [ROUNDS=2] [THREADS=2]
@@ -12,9 +12,9 @@ iterations="${1:-5}" rounds="${2:-2}" threads="${3:-2}"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 for round in $(seq "$rounds"); do
-  for config in dppo_wang dppo_wang_pyramidal; do
-    out="$dir/$config.$round"
-    "$dppo" train --config "configs/rough/$config.toml" --set runner.iterations="$iterations" \
+  for config in locomotion_rough rough/dppo_wang_pyramidal; do
+    out="$dir/$(basename "$config").$round"
+    "$dppo" train --config "configs/$config.toml" --set runner.iterations="$iterations" \
       --threads "$threads" --out "$out" > "$out.log" 2>&1
     python3 - "$out/metrics.jsonl" "$config" "$round" <<'PY'
 import json, sys

@@ -13,7 +13,9 @@
 #       risk_table.json, EPISODES episodes per beta (on rough terrain one robot per tile)
 #   experiments/algorithm_comparison.sh save   TERRAIN [METHOD...]  keep runs stopped midway
 #   experiments/algorithm_comparison.sh table  TERRAIN              the comparison table
-# TERRAIN: flat | rough (configs/TERRAIN/METHOD.toml). METHOD defaults to dppo ppo dsac.
+# TERRAIN: flat | rough (configs/locomotion_TERRAIN.toml with configs/methods/METHOD.toml, or a
+# terrain's own variant configs/TERRAIN/METHOD.toml: lib.sh's method_config).
+# METHOD defaults to dppo ppo dsac.
 # Environment: SEEDS (default "1 2 3"), ITERATIONS (default 150: the budget of
 # docs/experiments/experiment_a.md), EPISODES (default 100), JOBS (runs at a time, default 2, each with
 # THREADS threads, default 2 / JOBS, which evaluations use too; a run's output goes to its run
@@ -53,7 +55,10 @@ train_one() {
     $dppo train --resume --out "$run" --set "runner.iterations=$iterations" \
       --set "env.num_threads=$threads" --set "runner.torch_threads=$threads"
   else
-    $dppo train --config "configs/$terrain/$method.toml" --set "seed=$seed" \
+    local config
+    config=$(method_config "$terrain" "$method")
+    # shellcheck disable=SC2086  # config is --config FILE [--config FILE]
+    $dppo train $config --set "seed=$seed" \
       --set "runner.iterations=$iterations" --set "env.num_threads=$threads" \
       --set "runner.torch_threads=$threads" --out "$run"
   fi

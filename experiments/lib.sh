@@ -23,6 +23,21 @@ restore_run() {
   echo "restored $run from $kept"
 }
 
+# method_config TERRAIN METHOD: the --config arguments of METHOD on TERRAIN (flat | rough): the
+# terrain's file then the method's (configs/locomotion_TERRAIN.toml, configs/methods/METHOD.toml),
+# or configs/TERRAIN/METHOD.toml where the terrain has its own variant (a physics setting, N pinned
+# to 100 for the runs kept from before N became 200)
+method_config() {
+  if [ -f "configs/$1/$2.toml" ]; then
+    echo "--config configs/$1/$2.toml"
+  elif [ -f "configs/methods/$2.toml" ]; then
+    echo "--config configs/locomotion_$1.toml --config configs/methods/$2.toml"
+  else
+    echo "no config for '$2' on $1 terrain (configs/methods/$2.toml, configs/$1/$2.toml)" >&2
+    return 1
+  fi
+}
+
 # last_iteration METRICS: the last iteration in a metrics.jsonl (0 if none)
 last_iteration() {
   python3 -c 'import json, sys

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Rough-terrain runs of the paper's methods (configs/rough/: locomotion_rough.toml plus a method's keys),
+# Rough-terrain runs of the paper's methods (locomotion_rough.toml plus configs/methods/METHOD.toml),
 # trained across sessions and machines:
 #   experiments/locomotion_rough.sh train [METHOD] [RUN_DIR]  train (or continue) until done or
 #                                                             interrupted
@@ -11,7 +11,7 @@
 #                                                             trials, 1.2 m/s), obstacle course
 #                                                             (40 trials) and calibration
 # METHOD: wang (default) | wang_alive2 | wang_qh | wang_srl | wang_1step | cvar | dppo | ppo | ppo1
-# | ppo2 | sac | dsac (configs/rough/, the table of docs/variants.md). Results go to results/locomotion_rough/METHOD/; a run
+# | ppo2 | sac | dsac (the table of docs/variants.md). Results go to results/locomotion_rough/METHOD/; a run
 # directory that is gone (a new machine) is restored from there first, so `train` always
 # continues the latest saved state. RUN_DIR defaults to runs/experiments/rough_METHOD.
 set -euo pipefail
@@ -23,11 +23,11 @@ run="${3:-runs/experiments/rough_$method}"
 kept="results/locomotion_rough/$method"
 dppo="${DPPO:-build/dppo}"
 
-# the method's config: configs/rough/dppo_METHOD.toml for the DPPO variants, else METHOD.toml
+# the method's config (lib.sh's method_config): dppo_METHOD for the DPPO variants, else METHOD
 case "$method" in
   wang | wang_alive2 | wang_qh | wang_srl | wang_1step | cvar)
-    config="configs/rough/dppo_$method.toml" ;;
-  dppo | ppo | ppo1 | ppo2 | sac | dsac) config="configs/rough/$method.toml" ;;
+    config=$(method_config rough "dppo_$method") ;;
+  dppo | ppo | ppo1 | ppo2 | sac | dsac) config=$(method_config rough "$method") ;;
   *) echo "unknown method '$method' (wang wang_alive2 wang_qh wang_srl wang_1step cvar dppo ppo ppo1 ppo2" \
           "sac dsac)" >&2
      exit 2 ;;
@@ -39,7 +39,8 @@ case "$action" in
     if [ -f "$run/latest.pt" ]; then
       $dppo train --resume --out "$run"
     else
-      $dppo train --config "$config" --out "$run"
+      # shellcheck disable=SC2086  # config is --config FILE [--config FILE]
+      $dppo train $config --out "$run"
     fi
     ;;
   save)

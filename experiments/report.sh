@@ -38,17 +38,14 @@ report "$root/risky_bridge" "dppo: risky_bridge (DPPO-Wang on 10 seeds, DPPO-CVa
   results/risk_testbed/{wang,cvar,ppo}
 report "$root/rough" "dppo: the quadruped on rough terrain" results/locomotion_rough
 report "$root/weak_robot" "dppo: the alive-x2 policy (80 N m) and its fine-tunes on a 45 N m robot" \
-  results/locomotion_rough/wang_alive2 results/locomotion_rough/weak_t45 \
-  results/locomotion_rough/weak_t45_seed2
+  results/locomotion_rough/wang_alive2 results/refusal_study/t45/seed{1,2}
 report "$root/weak_robot_variants" \
   "dppo: fine-tunes from a fresh optimiser on the 45 N m robot (as before, the critic seeing beta, a fall at the expected value) and on the 80 N m one (a fall at the expected value)" \
-  results/locomotion_rough/weak_t45s results/locomotion_rough/weak_t45b \
-  results/locomotion_rough/weak_t45b_seed2 results/locomotion_rough/weak_t45p \
-  results/locomotion_rough/weak_p80
+  results/refusal_study/t45s/seed1 results/refusal_study/t45b/seed{1,2} \
+  results/refusal_study/t45p/seed1 results/refusal_study/p80/seed1
 report "$root/weak_robot_f80" \
   "dppo: the 80 N m robot fine-tuned with a reward of -5 for a fall (f80), three seeds" \
-  results/locomotion_rough/weak_f80 results/locomotion_rough/weak_f80_seed2 \
-  results/locomotion_rough/weak_f80_seed3
+  results/refusal_study/f80/seed{1,2,3}
 report "$root/critic_calibration" \
   "dppo: the critic at the step against what followed (calibration where the refusal is tested)" \
   results/critic_calibration
@@ -61,8 +58,9 @@ report "$root/experiment_b" "dppo: experiment B, the DPPO family at N = 200 quan
   "$rough"/{dppo_wang,dppo_wang_qh,dppo_wang_srl,dppo_wang_1step,dppo_cvar,ppo,ppo1,ppo2}
 report "$root/experiment_b_n100" "dppo: experiment B, the DPPO family at N = 100 quantiles" \
   "$rough"/{dppo_wang_n100,dppo_wang_qh_n100,dppo_wang_srl_n100,dppo_wang_1step_n100,dppo_cvar_n100,dppo_wang_raw_obs}
-report "$root/critic_training" "dppo: the critic issue's training changes, fine-tuned on three seeds" \
-  results/critic_calibration/alive2_1575/step_up.json results/critic_training/tall_steps
+report "$root/critic_training" "dppo: the critic issue's training changes: tall steps (three fine-tunes), the critic seeing beta (from scratch)" \
+  results/critic_calibration/alive2_1575/step_up.json results/critic_training/tall_steps \
+  results/critic_training/sees_beta
 report "$root/navigation" "dppo: risk-aware navigation, beta planners on the obstacle course" \
   results/navigation
 [ -n "${REPORT_DIR:-}" ] && exit 0  # the comparison tables live beside their runs

@@ -3,7 +3,7 @@
 # iteration 1575) fine-tuned on a robot for which trying a tall step is dangerous, and measured on
 # the step-up test on that robot (docs/experiments/refusal_study.md).
 #   experiments/weak_robot.sh train NAME   fine-tune (or continue) to ITERATIONS; kept in
-#                                          results/locomotion_rough/weak_NAME/ (latest checkpoint,
+#                                          results/refusal_study/NAME/seedN/ (latest checkpoint,
 #                                          config, every 10th metrics row)
 #   experiments/weak_robot.sh eval NAME    step-up table at 27 and 41 cm (40 trials, 1.2 m/s) at
 #                                          every 50th iteration the run dir holds and not yet
@@ -21,7 +21,7 @@
 # locomotion.rewards.termination = -5, more than the expected value it loses there, about 3:
 # a low mode of the return distribution where a fall is likely, which Wang's distortion weighs
 # by beta).
-# Environment: ITERATIONS (default 1775: 200 past the start), SEED (unset: the start's, 1),
+# Environment: ITERATIONS (default 1775: 200 past the start), SEED (default the start's, 1),
 # THREADS (1), DPPO (build/dppo).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -41,9 +41,9 @@ case "$name" in
   *) echo "unknown NAME '$name' (t45 v12 t45s t45b t45p p80 f80)" >&2; exit 2 ;;
 esac
 # SEED: a second fine-tune from the same start with other episodes and minibatches
-suffix="${SEED:+_seed$SEED}"
-run="runs/experiments/weak_$name$suffix"
-kept="results/locomotion_rough/weak_$name$suffix"
+seed="${SEED:-1}"
+run="runs/experiments/refusal_study/$name/seed$seed"
+kept="results/refusal_study/$name/seed$seed"
 start="results/locomotion_rough/wang_alive2"
 start_iteration=1575  # of $start: the fine-tune's own rows and checkpoints come after it
 dppo="${DPPO:-build/dppo}"
@@ -66,7 +66,7 @@ case "$action" in
     begin=(--resume)
     [ -f "$run/latest.pt" ] || begin=(--start-from "$start/latest.pt")
     $dppo train "${begin[@]}" --out "$run" "${settings[@]}" --set runner.iterations="$iterations" \
-      --set runner.save_interval=50 --threads "${THREADS:-1}" ${SEED:+--set seed=$SEED}
+      --set runner.save_interval=50 --threads "${THREADS:-1}" --set "seed=$seed"
     keep_run "$run" "$kept" "$start_iteration"
     ;;
   eval)

@@ -266,7 +266,10 @@ def approach_panels(table, shown, values, cdfs):
                     label="beta %+g: risk value" % beta)
         values.plot(xs, [r["approach"]["mean"] for r in cells], color=colour, linestyle=":")
         for ax, height in zip(cdfs, shown):
-            a = next(r["approach"] for r in cells if r["step_height"] == height)
+            # a beta whose robots all stopped short of the point has no reading at that height
+            a = next((r["approach"] for r in cells if r["step_height"] == height), None)
+            if a is None:
+                continue
             q = a["quantiles"]
             ax.step(q, [(i + 0.5) / len(q) for i in range(len(q))], where="post", color=colour,
                     linewidth=1.0, label="beta %+g" % beta)

@@ -167,17 +167,27 @@ TEST(Config, AnyStringValueRoundTrips) {
   EXPECT_EQ(back.task, c.task);
 }
 
-TEST(Config, ShippedConfigsAreValid) {
-  for (const auto& entry :
-       std::filesystem::recursive_directory_iterator(DPPO_SOURCE_DIR "/configs")) {
+TEST(Config, ShippedConfigsAreValid) {  // a method's file on each terrain's
+  const std::filesystem::path configs = DPPO_SOURCE_DIR "/configs";
+  int methods = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(configs)) {
     if (entry.path().extension() != ".toml") continue;
-    if (entry.path().parent_path().filename() == "routes") continue;  // navigation_test.cc's
-    TrainConfig c;
-    EXPECT_NO_THROW({
-      apply_config_file(c, entry.path().string());
-      validate(c);
-    }) << entry.path();
+    const auto folder = entry.path().parent_path().filename();
+    if (folder == "routes") continue;  // navigation_test.cc's
+    const bool method = folder == "methods";
+    methods += method;
+    for (const char* terrain : {"locomotion_flat.toml", "locomotion_rough.toml"}) {
+      TrainConfig c;
+      EXPECT_NO_THROW({
+        if (method) apply_config_file(c, (configs / terrain).string());
+        apply_config_file(c, entry.path().string());
+        validate(c);
+      }) << entry.path()
+         << (method ? std::string(" on ") + terrain : "");
+      if (!method) break;
+    }
   }
+  EXPECT_GE(methods, 11);  // the rows of docs/variants.md
 }
 
 void write(const std::filesystem::path& path, const std::string& text) {
@@ -211,6 +221,29 @@ TEST(Config, ABaseFileIsAppliedFirstRelativeToTheFile) {
               apply_config_file(c, (dir / "missing.toml").string());
             }).find("nowhere.toml: cannot open: No such file"),
             std::string::npos);
+}
+
+TEST(Config, AListOfBasesIsAppliedInOrder) {  // a terrain and a method, composed
+  const auto dir = std::filesystem::temp_directory_path() / "dppo_config_bases";
+  std::filesystem::remove_all(dir);
+  write(dir / "terrain.toml", "seed = 7\n[ppo]\ngamma = 0.5\nlambda = 0.6\n");
+  write(dir / "methods/method.toml", "[ppo]\nlambda = 0.8\n[critic]\nnum_quantiles = 50\n");
+  write(dir / "runs/both.toml",
+        "base = [\"../terrain.toml\", \"../methods/method.toml\"]\nseed = 9\n");
+  TrainConfig c;
+  apply_config_file(c, (dir / "runs/both.toml").string());
+  EXPECT_EQ(c.seed, 9u);                  // the file over its bases
+  EXPECT_DOUBLE_EQ(c.ppo.lambda, 0.8);    // the second base over the first
+  EXPECT_DOUBLE_EQ(c.ppo.gamma, 0.5);     // the first where the second is silent
+  EXPECT_EQ(c.critic.num_quantiles, 50);  // the second's own key
+  for (const char* bad : {"base = []\n", "base = [\"../terrain.toml\", 3]\n"}) {
+    write(dir / "runs/bad.toml", bad);
+    EXPECT_NE(error_of([&] {
+                apply_config_file(c, (dir / "runs/bad.toml").string());
+              }).find("bad.toml: key 'base': expected the path of a config file or a list"),
+              std::string::npos)
+        << bad;
+  }
 }
 
 TEST(Config, OffPolicyAlgorithmsNeedTheirCriticKind) {

@@ -106,11 +106,15 @@ TEST(LocomotionConfig, ShapingBaselinesNeedACriticThatSeesBeta) {
   }
   config.policy.critic_sees_beta = true;
   EXPECT_NO_THROW(validate(config));
-  for (const char* file :
-       {"flat/ppo1.toml", "flat/ppo2.toml", "rough/ppo1.toml", "rough/ppo2.toml"}) {
-    TrainConfig shipped;
-    apply_config_file(shipped, std::string(DPPO_SOURCE_DIR) + "/configs/" + file);
-    EXPECT_NO_THROW(validate(shipped)) << file;
+  const std::string configs = std::string(DPPO_SOURCE_DIR) + "/configs/";
+  for (const char* terrain : {"locomotion_flat.toml", "locomotion_rough.toml"}) {
+    for (const char* method : {"methods/ppo1.toml", "methods/ppo2.toml"}) {
+      TrainConfig shipped;
+      apply_config_file(shipped, configs + terrain);
+      apply_config_file(shipped, configs + method);
+      EXPECT_NE(shipped.locomotion.rewards.shaping, RewardShaping::kNone) << method;
+      EXPECT_NO_THROW(validate(shipped)) << method << " on " << terrain;
+    }
   }
 }
 

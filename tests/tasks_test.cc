@@ -5,6 +5,7 @@
 #include <numbers>
 #include <vector>
 
+#include "dppo/tasks/locomotion/observation.h"
 #include "dppo/tasks/pendulum/pendulum.h"
 #include "dppo/tasks/registry.h"
 #include "dppo/tasks/risky_bridge/risky_bridge.h"
@@ -51,6 +52,24 @@ TEST(Tasks, UnknownTaskNamesTheKnownOnes) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("risky_bridge"), std::string::npos);
   }
+}
+
+// play and record put a task's robot in a scene with the height field its policy reads: the
+// registry's flag has to be what the task's observation holds
+TEST(Tasks, ALeggedRobotScansWhereItsObservationHoldsTheScan) {
+  EXPECT_EQ(legged_robot_tasks(),
+            (std::vector<std::string>{"locomotion_flat", "locomotion_rough"}));
+  for (const auto& name : task_names()) {
+    const auto robot = legged_robot(name);
+    if (!robot) continue;
+    TrainConfig config;
+    config.task = name;
+    const int num_obs = make_task(config, {}, 1)->spec().num_obs;
+    EXPECT_EQ(num_obs, kProprioceptiveObs + 1 + (robot->height_scan ? kHeightScanPoints : 0))
+        << name;  // + 1: beta
+  }
+  EXPECT_FALSE(legged_robot("risky_bridge"));
+  EXPECT_FALSE(legged_robot("nope"));
 }
 
 class RiskyBridgeTest : public testing::Test {

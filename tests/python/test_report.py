@@ -49,3 +49,17 @@ def test_the_kept_layout_names_runs_and_tables_by_method_and_seed(tmp_path):
     assert sorted(r.name for r in runs) == ["dppo_wang_seed1", "dppo_wang_seed2"]
     assert sorted(t.name for t in tables) == ["dppo_wang_seed1", "dppo_wang_seed2"]
     assert list(report_inputs.by_group(runs)) == ["dppo_wang"]
+
+
+def test_a_step_up_cell_without_an_approach_reading_is_left_out_of_the_figure(tmp_path):
+    """Every robot of one beta stopped short of the point where the critic is read: that beta's
+    CDF is missing at that height, the figure is still drawn."""
+    import report_figures
+    approach = {"trials": 40, "quantiles": [1.0, 2.0, 3.0], "mean": 2.0, "risk_value": 1.8}
+    rows = [dict({"step_height": h, "beta": b, "trials": 40, "refusal": 0.5, "failure": 0.5,
+                  "success": 0.0, "fell": 0.0}, **({} if (h, b) == (0.41, 0.0) else
+                                                   {"approach": approach}))
+            for h in (0.27, 0.41) for b in (-1.5, 0.0, 1.5)]
+    table = report_inputs.Table("run", str(tmp_path / "step_up.json"), "stepup", rows)
+    assert report_figures.step_approach([table], str(tmp_path / "approach.png"))
+    assert (tmp_path / "approach.png").stat().st_size > 0

@@ -189,7 +189,28 @@ void apply_config_text(TrainConfig& config, std::string_view text, const std::st
 
 namespace {
 
-// A file's `base = "other.toml"` (relative to the file) is applied first, then the file's keys.
+// The files a `base` names: one path or a list of paths, each relative to the file.
+std::vector<std::filesystem::path> base_files(const toml::node& base,
+                                              const std::filesystem::path& path) {
+  const std::string expected =
+      path.string() +
+      ": key 'base': expected the path of a config file or a list of "
+      "them (e.g. [\"../locomotion_rough.toml\", \"../methods/ppo.toml\"])";
+  std::vector<std::filesystem::path> files;
+  if (const auto* one = base.as_string()) {
+    files.push_back(path.parent_path() / one->get());
+  } else if (const auto* list = base.as_array()) {
+    for (const auto& entry : *list) {
+      if (!entry.is_string()) throw ConfigError(expected);
+      files.push_back(path.parent_path() / *entry.value<std::string>());
+    }
+  }
+  if (files.empty()) throw ConfigError(expected);
+  return files;
+}
+
+// A file's `base` (one file or a list, relative to the file) is applied first, in order, then
+// the file's keys: a method's file and a terrain's compose without a twin per terrain.
 void apply_config_file(TrainConfig& config, const std::filesystem::path& path, int depth) {
   if (depth > 8) throw ConfigError(path.string() + ": key 'base': more than 8 nested bases");
   std::string text;
@@ -200,10 +221,7 @@ void apply_config_file(TrainConfig& config, const std::filesystem::path& path, i
   }
   toml::table table = parse_toml(text, path.string());
   if (const auto* base = table.get("base")) {
-    if (!base->is_string()) {
-      throw ConfigError(path.string() + ": key 'base': expected the path of a config file");
-    }
-    apply_config_file(config, path.parent_path() / *base->value<std::string>(), depth + 1);
+    for (const auto& file : base_files(*base, path)) apply_config_file(config, file, depth + 1);
     table.erase("base");
   }
   auto all = fields(config);

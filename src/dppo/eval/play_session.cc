@@ -11,6 +11,7 @@
 #include "dppo/env/thread_pool.h"
 #include "dppo/eval/risk_sweep.h"
 #include "dppo/runner/checkpoint.h"
+#include "dppo/tasks/registry.h"
 
 namespace dppo {
 
@@ -43,10 +44,11 @@ LoadedPolicy load_checked(const std::string& path) {
     throw std::runtime_error(path + ": not a readable dppo checkpoint (" + e.what() + ")");
   }
   const std::string& task = loaded.config.task;
-  if (task != "locomotion_flat" && task != "locomotion_rough") {
-    throw std::runtime_error(path + ": task '" + task +
-                             "' has no robot to show (play and record show locomotion_flat and "
-                             "locomotion_rough policies)");
+  if (!legged_robot(task)) {
+    std::string robots;
+    for (const auto& name : legged_robot_tasks()) robots += (robots.empty() ? "" : ", ") + name;
+    throw std::runtime_error(path + ": task '" + task + "' has no robot to show (play and " +
+                             "record show the policies of " + robots + ")");
   }
   return loaded;
 }
@@ -62,7 +64,7 @@ PlaySession::PlaySession(const SessionOptions& options) : impl_(std::make_unique
     apply_override(config, o);
   }
   validate(config);
-  const bool scanning = config.task == "locomotion_rough";
+  const bool scanning = legged_robot(config.task)->height_scan;
   s.scene = make_play_scene(options.scene, config.locomotion.terrain, options.seed);
   // a policy that reads the height scan needs a height field even on flat ground
   if (scanning && !s.scene.terrain) {

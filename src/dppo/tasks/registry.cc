@@ -18,6 +18,7 @@ struct TaskEntry {
   std::optional<RewardShapingBaseline> (*shaping)(const TrainConfig&) = nullptr;
   // what a robot needs besides the network (nullptr: nothing)
   Json (*deployment)(const TrainConfig&) = nullptr;
+  std::optional<LeggedRobot> robot = std::nullopt;
 };
 
 std::optional<RewardShapingBaseline> shaping_of_locomotion(const TrainConfig& config) {
@@ -34,8 +35,10 @@ Json rough_deployment(const TrainConfig& config) {
 const std::vector<TaskEntry>& tasks() {
   static const std::vector<TaskEntry> list = {
       {"risky_bridge", &make_risky_bridge},
-      {"locomotion_flat", &make_locomotion_flat, &shaping_of_locomotion, &flat_deployment},
-      {"locomotion_rough", &make_locomotion_rough, &shaping_of_locomotion, &rough_deployment},
+      {"locomotion_flat", &make_locomotion_flat, &shaping_of_locomotion, &flat_deployment,
+       LeggedRobot{.height_scan = false}},
+      {"locomotion_rough", &make_locomotion_rough, &shaping_of_locomotion, &rough_deployment,
+       LeggedRobot{.height_scan = true}},
       {"pendulum", &make_pendulum},
   };
   return list;
@@ -70,6 +73,21 @@ std::optional<RewardShapingBaseline> reward_shaping(const TrainConfig& config) {
 std::string deployment_metadata(const TrainConfig& config) {
   const TaskEntry& task = find_task(config.task);
   return task.deployment ? task.deployment(config).dump() : "{}";
+}
+
+std::optional<LeggedRobot> legged_robot(const std::string& task) {
+  for (const auto& t : tasks()) {
+    if (t.name == task) return t.robot;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> legged_robot_tasks() {
+  std::vector<std::string> names;
+  for (const auto& t : tasks()) {
+    if (t.robot) names.push_back(t.name);
+  }
+  return names;
 }
 
 std::unique_ptr<VecEnv> make_task(const TrainConfig& config, const TaskOptions& options,

@@ -38,4 +38,13 @@ std::string deployment_metadata(const TrainConfig& config);
 // The reward-shaping baseline a config's task trains with, if any.
 std::optional<RewardShapingBaseline> reward_shaping(const TrainConfig& config);
 
+// A task's legged robot, for the protocols that put one in a scene (play, record): whether its
+// policy reads the height scan. nullopt for a task without a robot (and for an unknown name).
+struct LeggedRobot {
+  bool height_scan = false;
+};
+std::optional<LeggedRobot> legged_robot(const std::string& task);
+// The names of the tasks with a legged robot, for error messages.
+std::vector<std::string> legged_robot_tasks();
+
 }  // namespace dppo
