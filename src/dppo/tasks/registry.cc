@@ -53,10 +53,15 @@ std::vector<std::string> task_names() {
 }
 
 namespace {
-const TaskEntry& find_task(const std::string& name) {
+const TaskEntry* lookup(const std::string& name) {
   for (const auto& t : tasks()) {
-    if (t.name == name) return t;
+    if (t.name == name) return &t;
   }
+  return nullptr;
+}
+
+const TaskEntry& find_task(const std::string& name) {
+  if (const TaskEntry* task = lookup(name)) return *task;
   std::string known;
   for (const auto& n : task_names()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown task '" + name + "' (known tasks: " + known + ")");
@@ -76,10 +81,8 @@ std::string deployment_metadata(const TrainConfig& config) {
 }
 
 std::optional<LeggedRobot> legged_robot(const std::string& task) {
-  for (const auto& t : tasks()) {
-    if (t.name == task) return t.robot;
-  }
-  return std::nullopt;
+  const TaskEntry* entry = lookup(task);
+  return entry ? entry->robot : std::nullopt;
 }
 
 std::vector<std::string> legged_robot_tasks() {
