@@ -1,6 +1,7 @@
 // Speed of the locomotion task on this machine, next to the raw physics of the same model and
 // terrain measured in the same run:
 //   build/bench/locomotion_bench [--envs 4096] [--steps 50] [--variant flat|rough|hfield_flat|all]
+//                                [--set KEY=VALUE ...]  (a config key, e.g. locomotion.physics.*)
 // (MuJoCo's solver and contact settings: bench/physics_bench.cc)
 // Prints, per variant: raw mj_step/s (1 and 2 threads, with MuJoCo's collision and solver
 // shares), env policy steps/s (1 and 2 threads) and what they cost on top of mj_step, the split
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "bench_clock.h"
+#include "dppo/config/config_file.h"
 #include "dppo/env/thread_pool.h"
 #include "dppo/nn/actor_critic.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
@@ -151,11 +153,14 @@ double inference_ms(const TrainConfig& config, int num_obs, int count) {
 
 // variants: flat (a plane), rough (legged_gym's terrain mix), hfield_flat (the rough task's
 // height field with every tile flat: the price of the height field itself)
-void report(const std::string& variant, int count, int steps) {
+void report(const std::string& variant, int count, int steps,
+            const std::vector<std::string>& overrides) {
   const bool rough = variant != "flat";
   TrainConfig config;
   config.task = rough ? "locomotion_rough" : "locomotion_flat";
   if (variant == "hfield_flat") config.locomotion.terrain.type = "flat";
+  for (const auto& o : overrides) apply_override(config, o);
+  validate(config);
   auto world = make_locomotion_world(config, {}, rough);
   const int decimation = config.locomotion.control.decimation;
   std::printf("\n== %s, %d envs ==\n", variant.c_str(), count);
@@ -207,6 +212,7 @@ int main(int argc, char** argv) {
   dppo::ensure_openblas_coretype(argv);
   int count = 4096, steps = 50;
   std::string variant = "all";
+  std::vector<std::string> overrides;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     if (key == "--envs")
@@ -215,10 +221,12 @@ int main(int argc, char** argv) {
       steps = std::stoi(argv[i + 1]);
     else if (key == "--variant")
       variant = argv[i + 1];
+    else if (key == "--set")
+      overrides.push_back(argv[i + 1]);
   }
   mjcb_time = dppo::clock_us;  // MuJoCo's own timers: collision and solver shares
   torch::set_num_threads(2);
   for (const std::string v : {"flat", "rough", "hfield_flat"}) {
-    if (variant == "all" || variant == v) dppo::report(v, count, steps);
+    if (variant == "all" || variant == v) dppo::report(v, count, steps, overrides);
   }
 }

@@ -56,6 +56,8 @@ std::vector<Candidate> candidates() {
       {"pyramidal_pgs10_feet", with([](auto& p) {
          p.cone = "pyramidal", p.solver = "pgs", p.iterations = 10, p.friction = "feet";
        })},
+      {"dppo_collider", with([](auto& p) { p.collider = "dppo"; })},
+      {"dppo_collider_newton5", with([](auto& p) { p.collider = "dppo", p.iterations = 5; })},
   };
 }
 

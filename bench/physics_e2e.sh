@@ -1,18 +1,18 @@
 #!/usr/bin/env bash
 # End-to-end training speed (collection + update) of DPPO-Wang on rough terrain under two physics
 # settings, alternated ROUNDS times on the same machine: configs/locomotion_rough.toml (DPPO-Wang,
-# the model file's elliptic cones) and configs/rough/dppo_wang_pyramidal.toml; env steps per second over
+# the model file's settings) and a candidate (configs/CANDIDATE.toml); env steps per second over
 # iterations 2..ITERATIONS of fresh runs, from their own metrics (start-up and the first update
 # left out), and the update's share of the time.
-#   [DPPO=binary] bench/physics_e2e.sh [ITERATIONS=5] [ROUNDS=2] [THREADS=2]
+#   [DPPO=binary] bench/physics_e2e.sh [ITERATIONS=5] [ROUNDS=2] [THREADS=2] [CANDIDATE=rough/dppo_wang_collider]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dppo="${DPPO:-build/dppo}"
-iterations="${1:-5}" rounds="${2:-2}" threads="${3:-2}"
+iterations="${1:-5}" rounds="${2:-2}" threads="${3:-2}" candidate="${4:-rough/dppo_wang_collider}"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 for round in $(seq "$rounds"); do
-  for config in locomotion_rough rough/dppo_wang_pyramidal; do
+  for config in locomotion_rough "$candidate"; do
     out="$dir/$(basename "$config").$round"
     "$dppo" train --config "configs/$config.toml" --set runner.iterations="$iterations" \
       --threads "$threads" --out "$out" > "$out.log" 2>&1

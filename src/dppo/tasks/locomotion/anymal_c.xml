@@ -10,8 +10,9 @@
 <mujoco model="anymal_c_like">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.005" iterations="20" tolerance="1e-8" solver="Newton" cone="elliptic" impratio="100"/>
-  <!-- small per-env memory: contacts and constraints of one robot on terrain, a small stack -->
-  <size njmax="150" nconmax="40" nstack="20000"/>
+  <!-- small per-env memory: contacts and constraints of one robot on terrain, a small stack;
+       one geom user number: the terrain's mark for dppo's collider (terrain_collider.h) -->
+  <size njmax="150" nconmax="40" nstack="20000" nuser_geom="1"/>
   <default>
     <joint armature="0.01" damping="0" limited="true"/>
     <geom contype="0" conaffinity="1" condim="3" friction="0.01 0.005 0.0001" rgba="0.85 0.45 0.1 1"/>

@@ -70,6 +70,9 @@ struct PhysicsConfig {
   // contacts a robot's step can hold (MuJoCo's nconmax; the model file's 40): contacts beyond it
   // are dropped, and the steps where that happened are counted (episode metric contact_overflow)
   int max_contacts = 40;
+  // the foot spheres against the terrain: mujoco (MPR against the prism under each triangle) |
+  // dppo (the exact closest point of each triangle; terrain_collider.h)
+  std::string collider = "mujoco";
 };
 
 struct CommandsConfig {

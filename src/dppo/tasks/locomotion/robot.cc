@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dppo/tasks/locomotion/terrain_collider.h"
+
 namespace dppo {
 
 extern const char* const kAnymalCXml;  // generated from anymal_c.xml by CMake
@@ -159,6 +161,7 @@ void apply_physics(mjModel* m, const RobotIndex& index, const PhysicsConfig& phy
   const int rows_per_contact = m->opt.cone == mjCONE_PYRAMIDAL ? 4 : 3;
   m->njmax = std::max(m->njmax, rows_per_contact * m->nconmax + 24);
   route_mujoco_warnings();
+  use_terrain_collider(m, index.terrain_geom, physics.collider == "dppo");
   if (physics.friction == "feet") {
     // a pair's condim is the larger of its geoms': condim 1 everywhere but the feet
     for (int g = 0; g < m->ngeom; ++g) {
