@@ -4,11 +4,11 @@
 # the model file's settings) and a candidate (configs/CANDIDATE.toml); env steps per second over
 # iterations 2..ITERATIONS of fresh runs, from their own metrics (start-up and the first update
 # left out), and the update's share of the time.
-#   [DPPO=binary] bench/physics_e2e.sh [ITERATIONS=5] [ROUNDS=2] [THREADS=2] [CANDIDATE=rough/dppo_wang_collider]
+#   [DPPO=binary] bench/physics_e2e.sh [ITERATIONS=5] [ROUNDS=2] [THREADS=2] [CANDIDATE=rough/dppo_wang_collider_newton5]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dppo="${DPPO:-build/dppo}"
-iterations="${1:-5}" rounds="${2:-2}" threads="${3:-2}" candidate="${4:-rough/dppo_wang_collider}"
+iterations="${1:-5}" rounds="${2:-2}" threads="${3:-2}" candidate="${4:-rough/dppo_wang_collider_newton5}"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 for round in $(seq "$rounds"); do
