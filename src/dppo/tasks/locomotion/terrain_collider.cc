@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 
 namespace dppo {
@@ -25,6 +26,11 @@ inline V3 cross(V3 a, V3 b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 
+// Cells [c0, c1] x [r0, r1] of a height field (cell (c, r) has corners c..c + 1, r..r + 1).
+struct Cells {
+  int c0, c1, r0, r1;
+};
+
 // The height field's grid, and the other geom's centre in the field's frame.
 struct FieldView {
   const float* data;
@@ -35,14 +41,25 @@ struct FieldView {
 
   mjtNum height(int r, int c) const { return data[r * ncol + c] * size[2]; }
   V3 vertex(int r, int c) const { return {dx * c - size[0], dy * r - size[1], height(r, c)}; }
-  // Cells [c0, c1] x [r0, r1] under the square of half width `reach` around the centre;
-  // false where the square misses the field.
-  bool cells(mjtNum reach, int& c0, int& c1, int& r0, int& r1) const {
-    c0 = std::max(0, static_cast<int>(std::floor((centre.x - reach + size[0]) / dx)));
-    c1 = std::min(ncol - 2, static_cast<int>(std::floor((centre.x + reach + size[0]) / dx)));
-    r0 = std::max(0, static_cast<int>(std::floor((centre.y - reach + size[1]) / dy)));
-    r1 = std::min(nrow - 2, static_cast<int>(std::floor((centre.y + reach + size[1]) / dy)));
-    return c0 <= c1 && r0 <= r1;
+  // The cells under the square of half width `reach` around the centre; none where the square
+  // misses the field.
+  std::optional<Cells> cells(mjtNum reach) const {
+    const Cells k{
+        std::max(0, static_cast<int>(std::floor((centre.x - reach + size[0]) / dx))),
+        std::min(ncol - 2, static_cast<int>(std::floor((centre.x + reach + size[0]) / dx))),
+        std::max(0, static_cast<int>(std::floor((centre.y - reach + size[1]) / dy))),
+        std::min(nrow - 2, static_cast<int>(std::floor((centre.y + reach + size[1]) / dy)))};
+    if (k.c0 > k.c1 || k.r0 > k.r1) return std::nullopt;
+    return k;
+  }
+  // Whether every corner height of `k` lies below `bottom`: a geom above it touches no prism.
+  bool below(const Cells& k, mjtNum bottom) const {
+    for (int r = k.r0; r <= k.r1 + 1; ++r) {
+      for (int c = k.c0; c <= k.c1 + 1; ++c) {
+        if (height(r, c) >= bottom) return false;
+      }
+    }
+    return true;
   }
 };
 
@@ -104,24 +121,9 @@ bool sphere_triangle(V3 p, mjtNum radius, mjtNum margin, V3 a, V3 b, V3 c, mjtNu
     if (above < 0) return false;
     const V3 out = p - q.point;
     const mjtNum length = std::sqrt(dot(out, out));
-    if (length - radius >= margin) return false;
     dist = length - radius, normal = (1 / length) * out;
   }
   return dist < margin;
-}
-
-// Whether a geom reaching `reach` from its centre lies above every height of the cells under
-// it: then it touches no prism, and MuJoCo's test would return no contact.
-bool clear_of_field(const FieldView& f, mjtNum reach) {
-  int c0, c1, r0, r1;
-  if (!f.cells(reach, c0, c1, r0, r1)) return false;  // MuJoCo's own bounds tests decide
-  const mjtNum bottom = f.centre.z - reach;
-  for (int r = r0; r <= r1 + 1; ++r) {
-    for (int c = c0; c <= c1 + 1; ++c) {
-      if (f.height(r, c) >= bottom) return false;
-    }
-  }
-  return true;
 }
 
 // A foot sphere against the field: one contact per triangle within the margin, like MuJoCo's
@@ -129,12 +131,13 @@ bool clear_of_field(const FieldView& f, mjtNum reach) {
 int sphere_field(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2, mjtNum margin) {
   const FieldView f = view(m, d, g1, g2);
   const mjtNum radius = m->geom_size[3 * g2];
-  int c0, c1, r0, r1;
-  if (!f.cells(radius + margin, c0, c1, r0, r1) || clear_of_field(f, radius + margin)) return 0;
+  const mjtNum reach = radius + margin;
+  const auto k = f.cells(reach);
+  if (!k || f.below(*k, f.centre.z - reach)) return 0;
   const mjtNum* mat = d->geom_xmat + 9 * g1;
   int count = 0;
-  for (int r = r0; r <= r1; ++r) {
-    for (int c = c0; c <= c1; ++c) {
+  for (int r = k->r0; r <= k->r1; ++r) {
+    for (int c = k->c0; c <= k->c1; ++c) {
       // the cell's two triangles, split along its (c, r)-(c + 1, r + 1) diagonal as MuJoCo's
       const V3 v00 = f.vertex(r, c), v01 = f.vertex(r, c + 1), v10 = f.vertex(r + 1, c),
                v11 = f.vertex(r + 1, c + 1);  // v<row offset><column offset>
@@ -145,12 +148,12 @@ int sphere_field(const mjModel* m, const mjData* d, mjContact* con, int g1, int 
         if (!sphere_triangle(f.centre, radius, margin, t[0], t[1], t[2], dist, normal)) continue;
         const V3 pos = f.centre - (radius + 0.5 * dist) * normal;
         const mjtNum n[3] = {normal.x, normal.y, normal.z}, p[3] = {pos.x, pos.y, pos.z};
-        mjContact& k = con[count];
-        k.dist = dist;
-        mju_rotVecMat(k.frame, n, mat);
-        mju_zero3(k.frame + 3);
-        mju_rotVecMat(k.pos, p, mat);
-        mju_addTo3(k.pos, d->geom_xpos + 3 * g1);
+        mjContact& contact = con[count];
+        contact.dist = dist;
+        mju_rotVecMat(contact.frame, n, mat);
+        mju_zero3(contact.frame + 3);
+        mju_rotVecMat(contact.pos, p, mat);
+        mju_addTo3(contact.pos, d->geom_xpos + 3 * g1);
         if (++count == mjMAXCONPAIR) return count;
       }
     }
@@ -166,7 +169,12 @@ template <int kType>
 int field_pair(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2, mjtNum margin) {
   if (marked(m, g1)) {
     if (kType == mjGEOM_SPHERE) return sphere_field(m, d, con, g1, g2, margin);
-    if (clear_of_field(view(m, d, g1, g2), m->geom_rbound[g2] + margin)) return 0;
+    // a geom whose bounding sphere is above every height under it: MuJoCo's test finds nothing
+    // (outside the field MuJoCo's own bounds tests decide)
+    const FieldView f = view(m, d, g1, g2);
+    const mjtNum reach = m->geom_rbound[g2] + margin;
+    const auto k = f.cells(reach);
+    if (k && f.below(*k, f.centre.z - reach)) return 0;
   }
   return mujoco_function[kType](m, d, con, g1, g2, margin);
 }
