@@ -1,20 +1,25 @@
 #!/usr/bin/env bash
 # End-to-end training speed (collection + update) of DPPO-Wang on rough terrain under two physics
-# settings, alternated ROUNDS times on the same machine: configs/locomotion_rough.toml (DPPO-Wang,
-# the model file's settings) and a candidate (configs/CANDIDATE.toml); env steps per second over
-# iterations 2..ITERATIONS of fresh runs, from their own metrics (start-up and the first update
-# left out), and the update's share of the time.
-#   [DPPO=binary] bench/physics_e2e.sh [ITERATIONS=5] [ROUNDS=2] [THREADS=2] [CANDIDATE=rough/dppo_wang_collider_newton5]
+# settings, alternated ROUNDS times on the same machine: the model file's
+# (configs/locomotion_rough.toml with configs/physics/model_file.toml) and a candidate (configs/CANDIDATE.toml, by default the
+# recipe's own: dppo's collider, Newton 5); env steps per second over iterations 2..ITERATIONS of
+# fresh runs, from their own metrics (start-up and the first update left out), and the update's
+# share of the time.
+#   [DPPO=binary] bench/physics_e2e.sh [ITERATIONS=5] [ROUNDS=2] [THREADS=2] [CANDIDATE=locomotion_rough]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dppo="${DPPO:-build/dppo}"
-iterations="${1:-5}" rounds="${2:-2}" threads="${3:-2}" candidate="${4:-rough/dppo_wang_collider_newton5}"
+iterations="${1:-5}" rounds="${2:-2}" threads="${3:-2}" candidate="${4:-locomotion_rough}"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 for round in $(seq "$rounds"); do
-  for config in locomotion_rough "$candidate"; do
+  for config in model_file "$candidate"; do
     out="$dir/$(basename "$config").$round"
-    "$dppo" train --config "configs/$config.toml" --set runner.iterations="$iterations" \
+    configs=(--config "configs/$config.toml")
+    if [ "$config" = model_file ]; then
+      configs=(--config configs/locomotion_rough.toml --config configs/physics/model_file.toml)
+    fi
+    "$dppo" train "${configs[@]}" --set runner.iterations="$iterations" \
       --threads "$threads" --out "$out" > "$out.log" 2>&1
     python3 - "$out/metrics.jsonl" "$config" "$round" <<'PY'
 import json, sys

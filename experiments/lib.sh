@@ -26,12 +26,15 @@ restore_run() {
 # method_config TERRAIN METHOD: the --config arguments of METHOD on TERRAIN (flat | rough): the
 # terrain's file then the method's (configs/locomotion_TERRAIN.toml, configs/methods/METHOD.toml),
 # or configs/TERRAIN/METHOD.toml where the terrain has its own variant (a physics setting, N pinned
-# to 100 for the runs kept from before N became 200)
+# to 100 for the runs kept from before N became 200). On rough terrain the experiments' methods
+# train under the model file's physics, as every run they compare with (configs/physics/).
 method_config() {
+  local physics=""
+  [ "$1" = rough ] && physics="--config configs/physics/model_file.toml "
   if [ -f "configs/$1/$2.toml" ]; then
     echo "--config configs/$1/$2.toml"
   elif [ -f "configs/methods/$2.toml" ]; then
-    echo "--config configs/locomotion_$1.toml --config configs/methods/$2.toml"
+    echo "--config configs/locomotion_$1.toml $physics--config configs/methods/$2.toml"
   else
     echo "no config for '$2' on $1 terrain (configs/methods/$2.toml, configs/$1/$2.toml)" >&2
     return 1
