@@ -8,16 +8,16 @@
 
 #include "commands.h"
 #include "dppo/config/config_file.h"
+#include "dppo/config/task_registry.h"
 #include "dppo/eval/risk_sweep.h"
-#include "dppo/tasks/registry.h"
+#include "dppo/util/join.h"
 #include "dppo/util/threads.h"
 
 namespace dppo::cli {
 
 void ConfigOptions::add_to(CLI::App& command) {
-  std::string tasks;
-  for (const auto& t : task_names()) tasks += (tasks.empty() ? "" : ", ") + t;
-  command.add_option("--task", task, "task to use (" + tasks + "); overrides the config's task");
+  command.add_option("--task", task,
+                     "task to use (" + join(task_names()) + "); overrides the config's task");
   command
       .add_option("--config", config_files,
                   "TOML config file (see `dppo config`), or several applied in order (e.g. "

@@ -7,11 +7,11 @@
 
 #include <thread>
 
-#include "dppo/algo/make_algorithm.h"
 #include "dppo/algo/ppo.h"
 #include "dppo/algo/sac.h"
 #include "dppo/algo/sr_lambda.h"
 #include "dppo/algo/value_losses.h"
+#include "dppo/config/make_algorithm.h"
 #include "dppo/config/train_config.h"
 #include "dppo/risk/distortion_tensor.h"
 #include "dppo/util/allocator.h"

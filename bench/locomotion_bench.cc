@@ -17,6 +17,7 @@
 
 #include "bench_clock.h"
 #include "dppo/config/config_file.h"
+#include "dppo/config/task_registry.h"
 #include "dppo/env/thread_pool.h"
 #include "dppo/nn/actor_critic.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
@@ -101,7 +102,9 @@ EnvRun env_steps(const TrainConfig& config, bool rough, int count, int steps, in
   TrainConfig c = config;
   c.env.num_threads = threads;
   const double before = resident_mb();
-  auto env = rough ? make_locomotion_rough(c, {}, count) : make_locomotion_flat(c, {}, count);
+  const TaskContext context = task_context(c);
+  auto env = rough ? make_locomotion_rough(c.locomotion, context, {}, count)
+                   : make_locomotion_flat(c.locomotion, context, {}, count);
   EnvRun run;
   env->reset(1);
   run.mb_per_env = (resident_mb() - before) / count;
@@ -161,7 +164,7 @@ void report(const std::string& variant, int count, int steps,
   if (variant == "hfield_flat") config.locomotion.terrain.type = "flat";
   for (const auto& o : overrides) apply_override(config, o);
   validate(config);
-  auto world = make_locomotion_world(config, {}, rough);
+  auto world = make_locomotion_world(config.locomotion, task_context(config), {}, rough);
   const int decimation = config.locomotion.control.decimation;
   std::printf("\n== %s, %d envs ==\n", variant.c_str(), count);
   auto robots = standing_robots(*world, count);

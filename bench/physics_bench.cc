@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "bench_clock.h"
+#include "dppo/config/task_registry.h"
 #include "dppo/env/thread_pool.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
 #include "dppo/util/openblas.h"
@@ -115,7 +116,7 @@ Outcome run(const PhysicsConfig& physics, int count, int steps, int threads) {
   config.task = "locomotion_rough";
   config.locomotion.physics = physics;
   config.env.num_threads = threads;
-  auto env = make_locomotion_rough(config, {}, count);
+  auto env = make_locomotion_rough(config.locomotion, task_context(config), {}, count);
   auto& pool = dynamic_cast<EnvPool&>(*env);
   env->reset(1);
   Outcome out;

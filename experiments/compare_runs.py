@@ -6,7 +6,8 @@ import argparse
 import json
 import math
 
-TIMING = {"elapsed_s", "steps_per_s", "update_s"}
+# wall-clock and CPU-time measures, which no change of behaviour keeps
+TIMING = {"elapsed_s", "steps_per_s", "update_s", "collect_cores", "update_cores"}
 
 
 def rows(run):

@@ -20,8 +20,9 @@ flags=(-std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recov
 "$cxx" "${flags[@]}" fuzz/sealed_file_fuzz.cc src/dppo/util/files.cc -o "$work/sealed_file_fuzz"
 # the config system without MuJoCo or LibTorch; toml++ compiled in (instrumented) and, as in the
 # release library Debian ships, with NDEBUG (its debug asserts fire on input it then rejects)
-"$cxx" "${flags[@]}" -DTOML_HEADER_ONLY=1 -DNDEBUG fuzz/config_fuzz.cc src/dppo/config/*.cc \
-  src/dppo/tasks/task_configs.cc src/dppo/tasks/*/*_config.cc src/dppo/tasks/locomotion/terrain.cc \
+"$cxx" "${flags[@]}" -DTOML_HEADER_ONLY=1 -DNDEBUG fuzz/config_fuzz.cc \
+  src/dppo/config/{config_file,core_fields,task_sections,toml_guard}.cc \
+  src/dppo/tasks/*/*_config.cc src/dppo/tasks/locomotion/terrain.cc \
   src/dppo/risk/distortion.cc src/dppo/util/files.cc -o "$work/config_fuzz"
 
 # seeds: real files of a one-iteration run

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "dppo/config/config_file.h"
-#include "dppo/tasks/registry.h"
+#include "dppo/config/task_registry.h"
 #include "python/bindings.h"
 
 namespace py = pybind11;

@@ -1,7 +1,7 @@
 // The extension `dppo._dppo`; the package dppo (python/dppo/) is what users import.
 #include <torch/csrc/utils/pybind.h>
 
-#include "dppo/config/field.h"
+#include "dppo/util/field.h"
 #include "python/bindings.h"
 
 PYBIND11_MODULE(_dppo, m) {

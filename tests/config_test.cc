@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "dppo/config/config_file.h"
+#include "dppo/config/make_algorithm.h"
 
 namespace dppo {
 namespace {
@@ -152,9 +153,20 @@ TEST(Config, TomlHoldsTheSectionsTheTaskAndAlgorithmUse) {
   EXPECT_NE(sac.find("\n[sac]\n"), std::string::npos);
   EXPECT_NE(sac.find("\n[pendulum]\n"), std::string::npos);
   EXPECT_EQ(sac.find("\n[locomotion]\n"), std::string::npos);
-  TrainConfig back;  // what a run's config.toml reads back to
+  EXPECT_EQ(sac.find("\n[ppo]\n"), std::string::npos);  // SAC and DSAC read [sac] alone
+  TrainConfig back;                                     // what a run's config.toml reads back to
   apply_config_text(back, sac, "run/config.toml");
   EXPECT_EQ(to_toml(back, TomlSections::kAll), to_toml(c, TomlSections::kAll));
+}
+
+TEST(Config, TheDiscountIsTheAlgorithms) {  // what calibration and play compare returns with
+  TrainConfig c;
+  c.ppo.gamma = 0.5, c.sac.gamma = 0.9;
+  EXPECT_EQ(discount(c), 0.5);
+  for (const auto kind : {AlgorithmKind::kSac, AlgorithmKind::kDsac}) {
+    c.algorithm = kind;
+    EXPECT_EQ(discount(c), 0.9);
+  }
 }
 
 // toml++'s formatter wrote such a value as a multi-line literal string that did not read back

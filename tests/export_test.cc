@@ -13,7 +13,7 @@
 #include <random>
 #include <sstream>
 
-#include "dppo/algo/make_algorithm.h"
+#include "dppo/config/make_algorithm.h"
 #include "dppo/export/exported_policy.h"
 #include "dppo/runtime/policy_runtime.h"
 #include "dppo/tasks/locomotion/observation.h"

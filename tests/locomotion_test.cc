@@ -8,9 +8,9 @@
 #include <set>
 
 #include "dppo/config/config_file.h"
+#include "dppo/config/task_registry.h"
 #include "dppo/tasks/locomotion/contacts.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
-#include "dppo/tasks/registry.h"
 
 namespace dppo {
 namespace {
@@ -207,7 +207,8 @@ Stand stand(const std::string& task, int steps) {
   config.task = task;
   config.locomotion.terrain = small_terrain();
   TaskOptions options{true, 0.5};
-  auto world = make_locomotion_world(config, options, task == "locomotion_rough");
+  auto world = make_locomotion_world(config.locomotion, task_context(config), options,
+                                     task == "locomotion_rough");
   LocomotionEnv env(world, 0);
   Rng rng(1);
   env.reset(rng);
@@ -235,7 +236,7 @@ TEST(LocomotionEnv, DefaultPoseStandsOnFlatGroundAndOnATilePlatform) {
 TEST(LocomotionEnv, EvaluationRobotsStartFromLeggedGymsResetState) {
   TrainConfig config;
   config.task = "locomotion_flat";
-  auto world = make_locomotion_world(config, {true, 0.0}, false);
+  auto world = make_locomotion_world(config.locomotion, task_context(config), {true, 0.0}, false);
   const auto start = [&](uint64_t seed) {
     LocomotionEnv env(world, 0);
     Rng rng(seed);
@@ -262,7 +263,7 @@ TEST(LocomotionEnv, EvaluationSpawnsAtEveryTileCentreOnce) {
   TrainConfig config;
   config.locomotion.terrain = small_terrain();
   config.locomotion.eval_robots_per_tile = 2;
-  auto world = make_locomotion_world(config, {true, 0.0}, true);
+  auto world = make_locomotion_world(config.locomotion, task_context(config), {true, 0.0}, true);
   const Terrain& t = *world->terrain;
   std::set<std::pair<int, int>> tiles;
   Rng rng(3);
@@ -288,7 +289,7 @@ TEST(LocomotionEnv, EvaluationSpawnsAtEveryTileCentreOnce) {
 TEST(LocomotionEnv, TerrainCurriculumMovesByDistanceWalked) {
   TrainConfig config;
   config.locomotion.terrain = small_terrain();  // 3 levels
-  auto world = make_locomotion_world(config, {}, true);
+  auto world = make_locomotion_world(config.locomotion, task_context(config), {}, true);
   const Terrain& t = *world->terrain;
   LocomotionEnv env(world, 0);  // column 0, starts on level 0
   Rng rng(5);
@@ -328,7 +329,8 @@ TEST(LocomotionEnv, TerrainLevelsSurviveAResume) {
   resumed->reset(2);
   EXPECT_EQ(resumed->curriculum_state(), levels);
   auto& pool = dynamic_cast<EnvPool&>(*resumed);
-  const Terrain& t = *make_locomotion_world(config, {}, true)->terrain;
+  const Terrain& t =
+      *make_locomotion_world(config.locomotion, task_context(config), {}, true)->terrain;
   for (int i = 0; i < 6; ++i) {  // and they spawn there (within 1 m of the tile centre)
     const double x = dynamic_cast<const LocomotionEnv&>(pool.env(i)).data()->qpos[0];
     EXPECT_NEAR(x, t.origin(static_cast<int>(levels[i]), i % t.cols)[0], 1.0 + 1e-9);
@@ -339,7 +341,7 @@ TEST(LocomotionEnv, TerrainLevelsSurviveAResume) {
 
 TEST(LocomotionEnv, PenaltyCurriculumScalesTorqueAndMotionPenalties) {
   TrainConfig config;
-  auto world = make_locomotion_world(config, {true, 0.0}, false);
+  auto world = make_locomotion_world(config.locomotion, task_context(config), {true, 0.0}, false);
   const EnvSpec spec = locomotion_spec(*world);
   auto sums = [&](int64_t trained) {
     LocomotionEnv env(world, 0);
@@ -372,7 +374,7 @@ TEST(LocomotionEnv, PenaltyCurriculumScalesTorqueAndMotionPenalties) {
 TEST(LocomotionEnv, SpecsAndEpisodeMetrics) {
   TrainConfig config;
   config.locomotion.terrain = small_terrain();
-  auto world = make_locomotion_world(config, {}, true);
+  auto world = make_locomotion_world(config.locomotion, task_context(config), {}, true);
   const EnvSpec spec = locomotion_spec(*world);
   EXPECT_EQ(spec.num_obs, 236);
   EXPECT_EQ(spec.num_actions, 12);
@@ -389,7 +391,7 @@ std::shared_ptr<const LocomotionWorld> world_with_contacts(TrainConfig config, i
   config.task = "locomotion_rough";
   config.locomotion.terrain = small_terrain();
   config.locomotion.physics.max_contacts = nconmax;  // below the key's range: the test's own
-  return make_locomotion_world(config, {true, 0.0}, true);
+  return make_locomotion_world(config.locomotion, task_context(config), {true, 0.0}, true);
 }
 
 // The column of an episode metric, by name.
@@ -475,7 +477,7 @@ TEST(LocomotionEnv, CollisionsAreCountedPerPointAndPerBody) {
   TrainConfig config;
   config.task = "locomotion_rough";
   config.locomotion.terrain = small_terrain();
-  auto world = make_locomotion_world(config, {true, 0.0}, true);
+  auto world = make_locomotion_world(config.locomotion, task_context(config), {true, 0.0}, true);
   LocomotionEnv env(world, 0);
   Rng rng(1);
   env.reset(rng);

@@ -11,9 +11,9 @@
 #include <fstream>
 #include <numbers>
 
-#include "dppo/config/field.h"
 #include "dppo/eval/route_driver.h"
 #include "dppo/tasks/locomotion/scenes.h"
+#include "dppo/util/field.h"
 #include "test_policies.h"
 
 namespace dppo {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "dppo/config/config_file.h"
+#include "dppo/config/task_registry.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
 
 namespace dppo {
@@ -18,8 +19,13 @@ TrainConfig rough(const std::vector<std::string>& overrides) {
   return c;
 }
 
+std::shared_ptr<const LocomotionWorld> rough_world(const std::vector<std::string>& overrides) {
+  const TrainConfig c = rough(overrides);
+  return make_locomotion_world(c.locomotion, task_context(c), {}, true);
+}
+
 TEST(LocomotionPhysics, DefaultsAreTheModelFiles) {
-  const auto world = make_locomotion_world(rough({}), {}, true);
+  const auto world = rough_world({});
   const mjModel* m = world->models[0].get();
   EXPECT_EQ(m->opt.cone, mjCONE_ELLIPTIC);
   EXPECT_EQ(m->opt.solver, mjSOL_NEWTON);
@@ -31,11 +37,10 @@ TEST(LocomotionPhysics, DefaultsAreTheModelFiles) {
 }
 
 TEST(LocomotionPhysics, KeysReachEveryModelOfTheBatch) {
-  const auto world = make_locomotion_world(
-      rough({"locomotion.physics.cone=\"pyramidal\"", "locomotion.physics.solver=\"pgs\"",
-             "locomotion.physics.iterations=7", "locomotion.physics.tolerance=1e-6",
-             "locomotion.physics.impratio=3", "locomotion.physics.friction=\"feet\""}),
-      {}, true);
+  const auto world =
+      rough_world({"locomotion.physics.cone=\"pyramidal\"", "locomotion.physics.solver=\"pgs\"",
+                   "locomotion.physics.iterations=7", "locomotion.physics.tolerance=1e-6",
+                   "locomotion.physics.impratio=3", "locomotion.physics.friction=\"feet\""});
   ASSERT_GT(world->models.size(), 1u);  // randomised copies of the nominal model
   for (const auto& model : world->models) {
     const mjModel* m = model.get();
@@ -52,7 +57,7 @@ TEST(LocomotionPhysics, KeysReachEveryModelOfTheBatch) {
 }
 
 TEST(LocomotionPhysics, APyramidalBatchStepsWithoutDroppingContacts) {
-  auto env = make_locomotion_rough(rough({"locomotion.physics.cone=\"pyramidal\""}), {}, 32);
+  auto env = make_task(rough({"locomotion.physics.cone=\"pyramidal\""}), {}, 32);
   env->reset(1);
   Rng rng(3);
   std::normal_distribution<float> normal(0.f, 1.f);

@@ -7,8 +7,8 @@
 #include <numbers>
 
 #include "dppo/config/config_file.h"
+#include "dppo/config/task_registry.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
-#include "dppo/tasks/registry.h"
 
 namespace dppo {
 namespace {
@@ -55,7 +55,7 @@ TEST(Rewards, TermsAndShapingBaselines) {
 std::vector<double> shaped_episode(RewardShaping shaping, double beta, double* training_return) {
   TrainConfig config;
   config.locomotion.rewards.shaping = shaping;
-  auto world = make_locomotion_world(config, {true, beta}, false);
+  auto world = make_locomotion_world(config.locomotion, task_context(config), {true, beta}, false);
   LocomotionEnv env(world, 0);
   Rng rng(1);
   env.reset(rng);
@@ -71,7 +71,8 @@ std::vector<double> shaped_episode(RewardShaping shaping, double beta, double* t
 }
 
 TEST(LocomotionEnv, ShapingBaselinesAreScoredOnTheOriginalReward) {
-  const auto spec = locomotion_spec(*make_locomotion_world(TrainConfig{}, {true, 0.0}, false));
+  const auto spec =
+      locomotion_spec(*make_locomotion_world(LocomotionConfig{}, {}, {true, 0.0}, false));
   ASSERT_EQ(spec.return_metric, "original_return");
   const size_t original =
       std::find(spec.episode_metrics.begin(), spec.episode_metrics.end(), "original_return") -

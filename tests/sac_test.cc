@@ -10,8 +10,8 @@
 #include <filesystem>
 
 #include "dppo/algo/algorithm_traits.h"
-#include "dppo/algo/make_algorithm.h"
 #include "dppo/config/config_file.h"
+#include "dppo/config/make_algorithm.h"
 #include "dppo/eval/risk_sweep.h"
 #include "dppo/runner/checkpoint.h"
 #include "dppo/runner/trainer.h"

@@ -5,9 +5,9 @@
 #include <numbers>
 #include <vector>
 
+#include "dppo/config/task_registry.h"
 #include "dppo/tasks/locomotion/observation.h"
 #include "dppo/tasks/pendulum/pendulum.h"
-#include "dppo/tasks/registry.h"
 #include "dppo/tasks/risky_bridge/risky_bridge.h"
 
 namespace dppo {

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "dppo/config/config_file.h"
+#include "dppo/config/task_registry.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
 
 namespace dppo {
@@ -159,10 +160,10 @@ TEST(TerrainCollider, TheKeyMarksEveryModelOfTheBatchAndTheDefaultIsMuJoCos) {
   c.task = "locomotion_rough";
   c.locomotion.terrain.rows = 2, c.locomotion.terrain.cols = 4;
   validate(c);
-  const auto plain = make_locomotion_world(c, {}, true);
+  const auto plain = make_locomotion_world(c.locomotion, task_context(c), {}, true);
   EXPECT_FALSE(uses_dppo_collider(plain->models[0].get(), plain->index.terrain_geom));
   apply_override(c, "locomotion.physics.collider=\"dppo\"");
-  const auto world = make_locomotion_world(c, {}, true);
+  const auto world = make_locomotion_world(c.locomotion, task_context(c), {}, true);
   ASSERT_GT(world->models.size(), 1u);  // randomised copies of the nominal model
   for (const auto& m : world->models) {
     EXPECT_TRUE(uses_dppo_collider(m.get(), world->index.terrain_geom));

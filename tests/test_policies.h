@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <string>
 
-#include "dppo/algo/make_algorithm.h"
+#include "dppo/config/make_algorithm.h"
+#include "dppo/config/task_registry.h"
 #include "dppo/runner/checkpoint.h"
-#include "dppo/tasks/registry.h"
 
 namespace dppo::testing {
 

@@ -13,10 +13,11 @@
 #include <vector>
 
 #include "dppo/algo/algorithm_traits.h"
+#include "dppo/config/task_sections.h"
 #include "dppo/config/toml_guard.h"
-#include "dppo/tasks/task_configs.h"
 #include "dppo/util/edit_distance.h"
 #include "dppo/util/files.h"
+#include "dppo/util/join.h"
 
 namespace dppo {
 
@@ -82,9 +83,7 @@ std::string checked_choice(const toml::node& node, const Field& f, const std::st
   const std::string value = *node.value<std::string>();
   if (!f.choices.empty() &&
       std::find(f.choices.begin(), f.choices.end(), value) == f.choices.end()) {
-    std::string list;
-    for (const auto& c : f.choices) list += (list.empty() ? "" : ", ") + c;
-    throw ConfigError(where + "'" + value + "' is not one of: " + list);
+    throw ConfigError(where + "'" + value + "' is not one of: " + join(f.choices));
   }
   return value;
 }
@@ -321,10 +320,12 @@ std::string to_toml(const TrainConfig& config, TomlSections sections) {
   TrainConfig copy = config;
   std::ostringstream out;
   std::string section;
-  const bool sac = algorithm_traits(config.algorithm).off_policy;
+  // an on-policy algorithm reads [ppo], an off-policy one [sac] (algorithm_traits.h)
+  const bool off_policy = algorithm_traits(config.algorithm).off_policy;
   const auto unused = [&](const std::string& table) {
     return sections == TomlSections::kUsed &&
-           (section_use(table, config.task) == SectionUse::kOtherTask || (table == "sac" && !sac));
+           (section_use(table, config.task) == SectionUse::kOtherTask ||
+            table == (off_policy ? "ppo" : "sac"));
   };
   for (const auto& f : fields(copy)) {
     const auto dot = f.key.find('.');

@@ -7,8 +7,8 @@
 #include <string_view>
 #include <vector>
 
-#include "dppo/config/field.h"
 #include "dppo/config/train_config.h"
+#include "dppo/util/field.h"
 
 namespace dppo {
 

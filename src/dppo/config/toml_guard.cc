@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
-#include "dppo/config/field.h"
+#include "dppo/util/field.h"
 
 namespace dppo {
 

@@ -8,10 +8,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dppo/config/make_algorithm.h"
+#include "dppo/config/task_registry.h"
 #include "dppo/eval/risk_sweep.h"
 #include "dppo/risk/distortion.h"
 #include "dppo/runner/env_tensors.h"
-#include "dppo/tasks/registry.h"
 #include "dppo/util/json.h"
 
 namespace dppo {
@@ -113,7 +114,7 @@ CalibrationResult calibrate_at(LoadedPolicy& loaded, double beta, const Calibrat
       }
       if (!env->terminated()[e] && !timed_out[e]) continue;
       const double bootstrap = timed_out[e] ? final_values[e].mean().item<double>() : 0.0;
-      finish(t, bootstrap, loaded.config.ppo.gamma, result.counts);
+      finish(t, bootstrap, discount(loaded.config), result.counts);
       t = Trajectory{{}, {}, true};  // free its memory
       --remaining;
     }
@@ -184,7 +185,7 @@ std::string calibration_json(const LoadedPolicy& loaded,
   return json_text({{"task", loaded.config.task},
                     {"algorithm", algorithm_name(loaded.config)},
                     {"metric", to_string(loaded.config.risk.metric)},
-                    {"gamma", loaded.config.ppo.gamma},
+                    {"gamma", discount(loaded.config)},
                     {"rows", rows},
                     {"distributions", distributions}});
 }

@@ -8,10 +8,12 @@
 #include <stdexcept>
 
 #include "dppo/config/config_file.h"
+#include "dppo/config/make_algorithm.h"
+#include "dppo/config/task_registry.h"
 #include "dppo/env/thread_pool.h"
 #include "dppo/eval/risk_sweep.h"
 #include "dppo/runner/checkpoint.h"
-#include "dppo/tasks/registry.h"
+#include "dppo/util/join.h"
 
 namespace dppo {
 
@@ -45,10 +47,8 @@ LoadedPolicy load_checked(const std::string& path) {
   }
   const std::string& task = loaded.config.task;
   if (!legged_robot(task)) {
-    std::string robots;
-    for (const auto& name : legged_robot_tasks()) robots += (robots.empty() ? "" : ", ") + name;
     throw std::runtime_error(path + ": task '" + task + "' has no robot to show (play and " +
-                             "record show the policies of " + robots + ")");
+                             "record show the policies of " + join(legged_robot_tasks()) + ")");
   }
   return loaded;
 }
@@ -76,7 +76,8 @@ PlaySession::PlaySession(const SessionOptions& options) : impl_(std::make_unique
   TaskOptions task;
   task.evaluation = true;
   task.beta = neutral_beta(config.risk.metric);
-  auto world = make_locomotion_world(config, task, s.scene.terrain, scanning);
+  auto world = make_locomotion_world(config.locomotion, task_context(config), task, s.scene.terrain,
+                                     scanning);
   s.starts = side_by_side(s.scene.start, options.robots, options.spacing);
   if (!options.start_offsets.empty()) {
     s.starts.clear();
@@ -103,7 +104,7 @@ PlaySession::PlaySession(const SessionOptions& options) : impl_(std::make_unique
   s.generator = at::make_generator<at::CPUGeneratorImpl>(options.seed);
   s.info = {options.checkpoint,       config.task,        algorithm_name(config),
             s.loaded.state.iteration, config.risk.metric, config.risk.range(),
-            config.ppo.gamma};
+            discount(config)};
   s.loaded.policy->eval();
   reset();
 }

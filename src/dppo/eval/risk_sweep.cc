@@ -9,9 +9,9 @@
 #include <optional>
 #include <sstream>
 
+#include "dppo/config/task_registry.h"
 #include "dppo/runner/env_tensors.h"
 #include "dppo/runner/metrics_log.h"
-#include "dppo/tasks/registry.h"
 #include "dppo/util/json.h"
 
 namespace dppo {

@@ -4,9 +4,9 @@
 #include <random>
 #include <stdexcept>
 
-#include "dppo/config/field.h"
 #include "dppo/runner/checkpoint.h"
 #include "dppo/tasks/locomotion/scenes.h"
+#include "dppo/util/field.h"
 
 namespace dppo {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "dppo/config/field.h"
 #include "dppo/config/toml_guard.h"
+#include "dppo/util/field.h"
 #include "dppo/util/files.h"
 
 namespace dppo {

@@ -9,15 +9,15 @@
 #include <span>
 #include <vector>
 
-#include "dppo/algo/make_algorithm.h"
 #include "dppo/config/config_file.h"
+#include "dppo/config/make_algorithm.h"
+#include "dppo/config/task_registry.h"
 #include "dppo/distributed/data_parallel.h"
 #include "dppo/runner/checkpoint.h"
 #include "dppo/runner/env_tensors.h"
 #include "dppo/runner/metrics_log.h"
 #include "dppo/runner/run_lock.h"
 #include "dppo/runner/tensorboard_writer.h"
-#include "dppo/tasks/registry.h"
 #include "dppo/util/cpu_time.h"
 #include "dppo/util/files.h"
 #include "dppo/util/threads.h"

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "dppo/config/field.h"
 #include "dppo/nn/policy_config.h"
+#include "dppo/util/field.h"
 
 namespace dppo {
 

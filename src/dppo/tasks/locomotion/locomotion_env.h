@@ -8,14 +8,13 @@
 #include <optional>
 #include <vector>
 
-#include "dppo/config/train_config.h"
 #include "dppo/env/vec_env.h"
 #include "dppo/tasks/locomotion/actuator.h"
 #include "dppo/tasks/locomotion/commands.h"
 #include "dppo/tasks/locomotion/contacts.h"
 #include "dppo/tasks/locomotion/observation.h"
 #include "dppo/tasks/locomotion/rewards.h"
-#include "dppo/tasks/registry.h"
+#include "dppo/tasks/task_interface.h"
 
 namespace dppo {
 
@@ -37,12 +36,14 @@ struct LocomotionWorld {
   const HeightField* scanned_field() const { return height_scan ? field() : nullptr; }
 };
 
-std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& config,
+std::shared_ptr<const LocomotionWorld> make_locomotion_world(const LocomotionConfig& config,
+                                                             const TaskContext& context,
                                                              const TaskOptions& options,
                                                              bool rough);
 // The same on a given terrain (a viewer's scene), or on a plane where terrain is empty; without
 // height_scan the observations are the flat variant's even on a terrain.
-std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& config,
+std::shared_ptr<const LocomotionWorld> make_locomotion_world(const LocomotionConfig& config,
+                                                             const TaskContext& context,
                                                              const TaskOptions& options,
                                                              std::optional<Terrain> terrain,
                                                              bool height_scan);
@@ -128,9 +129,11 @@ class LocomotionEnv final : public Env {
   StepProfile profile_;
 };
 
-std::unique_ptr<VecEnv> make_locomotion_flat(const TrainConfig& config, const TaskOptions& options,
+std::unique_ptr<VecEnv> make_locomotion_flat(const LocomotionConfig& config,
+                                             const TaskContext& context, const TaskOptions& options,
                                              int num_envs);
-std::unique_ptr<VecEnv> make_locomotion_rough(const TrainConfig& config, const TaskOptions& options,
-                                              int num_envs);
+std::unique_ptr<VecEnv> make_locomotion_rough(const LocomotionConfig& config,
+                                              const TaskContext& context,
+                                              const TaskOptions& options, int num_envs);
 
 }  // namespace dppo

@@ -7,40 +7,38 @@
 
 namespace dppo {
 
-std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& config,
+std::shared_ptr<const LocomotionWorld> make_locomotion_world(const LocomotionConfig& config,
+                                                             const TaskContext& context,
                                                              const TaskOptions& options,
                                                              bool rough) {
   return make_locomotion_world(
-      config, options,
-      rough ? std::optional(generate_terrain(config.locomotion.terrain, config.seed))
-            : std::nullopt,
-      rough);
+      config, context, options,
+      rough ? std::optional(generate_terrain(config.terrain, context.seed)) : std::nullopt, rough);
 }
 
-std::shared_ptr<const LocomotionWorld> make_locomotion_world(const TrainConfig& config,
+std::shared_ptr<const LocomotionWorld> make_locomotion_world(const LocomotionConfig& config,
+                                                             const TaskContext& context,
                                                              const TaskOptions& options,
                                                              std::optional<Terrain> terrain,
                                                              bool height_scan) {
   auto world = std::make_shared<LocomotionWorld>();
-  world->config = config.locomotion;
+  world->config = config;
   world->options = options;
-  world->beta_range = config.risk.range();
+  world->beta_range = context.beta_range;
   world->terrain = std::move(terrain);
   world->height_scan = height_scan;
-  world->models.push_back(
-      build_scene(world->field() ? &*world->terrain : nullptr, config.locomotion.control));
+  world->models.push_back(build_scene(world->field() ? &*world->terrain : nullptr, config.control));
   world->index = index_robot(world->models[0].get());
-  apply_physics(world->models[0].get(), world->index, config.locomotion.physics);
+  apply_physics(world->models[0].get(), world->index, config.physics);
   // evaluation is deterministic unless eval_randomize keeps training's randomisation
-  world->randomize = !options.evaluation || config.locomotion.eval_randomize;
+  world->randomize = !options.evaluation || config.eval_randomize;
   if (world->randomize) {
-    add_randomized_models(world->models, world->index, config.locomotion.domain_rand, config.seed);
+    add_randomized_models(world->models, world->index, config.domain_rand, context.seed);
   }
-  const auto& control = config.locomotion.control;
-  world->policy_dt = control.sim_dt * control.decimation;
-  world->terms = reward_terms(config.locomotion.rewards, world->policy_dt);
-  world->max_steps = std::max(
-      1, static_cast<int>(std::lround(config.locomotion.episode_length / world->policy_dt)));
+  world->policy_dt = config.control.sim_dt * config.control.decimation;
+  world->terms = reward_terms(config.rewards, world->policy_dt);
+  world->max_steps =
+      std::max(1, static_cast<int>(std::lround(config.episode_length / world->policy_dt)));
   return world;
 }
 
@@ -61,25 +59,27 @@ EnvSpec locomotion_spec(const LocomotionWorld& world) {
 
 namespace {
 
-std::unique_ptr<VecEnv> make_locomotion(const TrainConfig& config, const TaskOptions& options,
-                                        int num_envs, bool rough) {
-  auto world = make_locomotion_world(config, options, rough);
+std::unique_ptr<VecEnv> make_locomotion(const LocomotionConfig& config, const TaskContext& context,
+                                        const TaskOptions& options, int num_envs, bool rough) {
+  auto world = make_locomotion_world(config, context, options, rough);
   int slot = 0;
   return std::make_unique<EnvPool>(
       locomotion_spec(*world), [&] { return std::make_unique<LocomotionEnv>(world, slot++); },
-      num_envs, config.env.num_threads);
+      num_envs, context.num_threads);
 }
 
 }  // namespace
 
-std::unique_ptr<VecEnv> make_locomotion_flat(const TrainConfig& config, const TaskOptions& options,
+std::unique_ptr<VecEnv> make_locomotion_flat(const LocomotionConfig& config,
+                                             const TaskContext& context, const TaskOptions& options,
                                              int num_envs) {
-  return make_locomotion(config, options, num_envs, false);
+  return make_locomotion(config, context, options, num_envs, false);
 }
 
-std::unique_ptr<VecEnv> make_locomotion_rough(const TrainConfig& config, const TaskOptions& options,
-                                              int num_envs) {
-  return make_locomotion(config, options, num_envs, true);
+std::unique_ptr<VecEnv> make_locomotion_rough(const LocomotionConfig& config,
+                                              const TaskContext& context,
+                                              const TaskOptions& options, int num_envs) {
+  return make_locomotion(config, context, options, num_envs, true);
 }
 
 }  // namespace dppo

@@ -9,7 +9,7 @@
 
 #include "dppo/tasks/locomotion/locomotion_config.h"
 #include "dppo/tasks/locomotion/robot.h"
-#include "dppo/tasks/registry.h"
+#include "dppo/tasks/task_interface.h"
 
 namespace dppo {
 

@@ -52,11 +52,11 @@ void PendulumEnv::episode_metrics(double* out) const {
   out[0] = static_cast<double>(upright_steps_) / std::max(1, steps_);
 }
 
-std::unique_ptr<VecEnv> make_pendulum(const TrainConfig& config, const TaskOptions&, int num_envs) {
-  const PendulumConfig task = config.pendulum;
+std::unique_ptr<VecEnv> make_pendulum(const PendulumConfig& config, const TaskContext& context,
+                                      const TaskOptions&, int num_envs) {
   return std::make_unique<EnvPool>(
-      PendulumEnv::spec(), [&] { return std::make_unique<PendulumEnv>(task); }, num_envs,
-      config.env.num_threads);
+      PendulumEnv::spec(), [&] { return std::make_unique<PendulumEnv>(config); }, num_envs,
+      context.num_threads);
 }
 
 }  // namespace dppo

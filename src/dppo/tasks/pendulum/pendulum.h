@@ -11,9 +11,9 @@
 
 #include <memory>
 
-#include "dppo/config/train_config.h"
 #include "dppo/env/vec_env.h"
-#include "dppo/tasks/registry.h"
+#include "dppo/tasks/pendulum/pendulum_config.h"
+#include "dppo/tasks/task_interface.h"
 
 namespace dppo {
 
@@ -37,7 +37,7 @@ class PendulumEnv final : public Env {
   int steps_ = 0, upright_steps_ = 0;
 };
 
-std::unique_ptr<VecEnv> make_pendulum(const TrainConfig& config, const TaskOptions& options,
-                                      int num_envs);
+std::unique_ptr<VecEnv> make_pendulum(const PendulumConfig& config, const TaskContext& context,
+                                      const TaskOptions& options, int num_envs);
 
 }  // namespace dppo

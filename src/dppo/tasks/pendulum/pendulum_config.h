@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "dppo/config/field.h"
+#include "dppo/util/field.h"
 
 namespace dppo {
 

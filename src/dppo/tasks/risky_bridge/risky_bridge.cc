@@ -113,14 +113,13 @@ void RiskyBridgeEnv::episode_metrics(double* out) const {
   out[3] = reached_;
 }
 
-std::unique_ptr<VecEnv> make_risky_bridge(const TrainConfig& config, const TaskOptions& options,
+std::unique_ptr<VecEnv> make_risky_bridge(const RiskyBridgeConfig& config,
+                                          const TaskContext& context, const TaskOptions& options,
                                           int num_envs) {
-  const BetaRange range = config.risk.range();
-  const auto& task = config.risky_bridge;
   return std::make_unique<EnvPool>(
       RiskyBridgeEnv::spec(),
-      [&] { return std::make_unique<RiskyBridgeEnv>(task, range, options); }, num_envs,
-      config.env.num_threads);
+      [&] { return std::make_unique<RiskyBridgeEnv>(config, context.beta_range, options); },
+      num_envs, context.num_threads);
 }
 
 }  // namespace dppo

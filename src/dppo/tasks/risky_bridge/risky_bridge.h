@@ -14,9 +14,9 @@
 
 #include <memory>
 
-#include "dppo/config/train_config.h"
 #include "dppo/env/vec_env.h"
-#include "dppo/tasks/registry.h"
+#include "dppo/tasks/risky_bridge/risky_bridge_config.h"
+#include "dppo/tasks/task_interface.h"
 
 namespace dppo {
 
@@ -47,7 +47,8 @@ class RiskyBridgeEnv final : public Env {
        reached_ = false;
 };
 
-std::unique_ptr<VecEnv> make_risky_bridge(const TrainConfig& config, const TaskOptions& options,
+std::unique_ptr<VecEnv> make_risky_bridge(const RiskyBridgeConfig& config,
+                                          const TaskContext& context, const TaskOptions& options,
                                           int num_envs);
 
 }  // namespace dppo

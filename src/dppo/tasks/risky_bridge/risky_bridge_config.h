@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "dppo/config/field.h"
+#include "dppo/util/field.h"
 
 namespace dppo {
 

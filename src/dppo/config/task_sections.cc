@@ -1,4 +1,4 @@
-#include "dppo/tasks/task_configs.h"
+#include "dppo/config/task_sections.h"
 
 namespace dppo {
 

@@ -1,4 +1,4 @@
-#include "dppo/tasks/registry.h"
+#include "dppo/config/task_registry.h"
 
 #include <stdexcept>
 
@@ -6,6 +6,7 @@
 #include "dppo/tasks/locomotion/locomotion_env.h"
 #include "dppo/tasks/pendulum/pendulum.h"
 #include "dppo/tasks/risky_bridge/risky_bridge.h"
+#include "dppo/util/join.h"
 
 namespace dppo {
 
@@ -32,19 +33,32 @@ Json rough_deployment(const TrainConfig& config) {
   return locomotion_deployment(config.locomotion, true);
 }
 
+// A task's envs from the config: its own section and the run-wide context.
+template <auto Section, auto Make>
+std::unique_ptr<VecEnv> make_from(const TrainConfig& config, const TaskOptions& options,
+                                  int num_envs) {
+  return Make(config.*Section, task_context(config), options, num_envs);
+}
+
 const std::vector<TaskEntry>& tasks() {
   static const std::vector<TaskEntry> list = {
-      {"risky_bridge", &make_risky_bridge},
-      {"locomotion_flat", &make_locomotion_flat, &shaping_of_locomotion, &flat_deployment,
-       LeggedRobot{.height_scan = false}},
-      {"locomotion_rough", &make_locomotion_rough, &shaping_of_locomotion, &rough_deployment,
-       LeggedRobot{.height_scan = true}},
-      {"pendulum", &make_pendulum},
+      {"risky_bridge", &make_from<&TrainConfig::risky_bridge, &make_risky_bridge>},
+      {"locomotion_flat", &make_from<&TrainConfig::locomotion, &make_locomotion_flat>,
+       &shaping_of_locomotion, &flat_deployment, LeggedRobot{.height_scan = false}},
+      {"locomotion_rough", &make_from<&TrainConfig::locomotion, &make_locomotion_rough>,
+       &shaping_of_locomotion, &rough_deployment, LeggedRobot{.height_scan = true}},
+      {"pendulum", &make_from<&TrainConfig::pendulum, &make_pendulum>},
   };
   return list;
 }
 
 }  // namespace
+
+TaskContext task_context(const TrainConfig& config) {
+  return {.seed = config.seed,
+          .beta_range = config.risk.range(),
+          .num_threads = config.env.num_threads};
+}
 
 std::vector<std::string> task_names() {
   std::vector<std::string> names;
@@ -62,9 +76,8 @@ const TaskEntry* lookup(const std::string& name) {
 
 const TaskEntry& find_task(const std::string& name) {
   if (const TaskEntry* task = lookup(name)) return *task;
-  std::string known;
-  for (const auto& n : task_names()) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown task '" + name + "' (known tasks: " + known + ")");
+  throw std::invalid_argument("unknown task '" + name + "' (known tasks: " + join(task_names()) +
+                              ")");
 }
 }  // namespace
 

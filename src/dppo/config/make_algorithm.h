@@ -13,6 +13,10 @@ namespace dppo {
 
 PolicyShape policy_shape(const TrainConfig& config, const EnvSpec& spec);
 
+// The discount the config's algorithm learns with (ppo.gamma, or sac.gamma off-policy): what an
+// evaluation of its critic compares returns with.
+double discount(const TrainConfig& config);
+
 // With ranks, each rank's algorithm draws its own random stream (rank_seed) and combines its
 // learning with the others' through `collective`.
 std::unique_ptr<Algorithm> make_algorithm(

@@ -1,5 +1,6 @@
-// The list of tasks: one place that names every task, builds its batched environment and lists
-// the reward-shaping baseline it trains with (its config section: tasks/task_configs.h).
+// The list of tasks: one place that names every task, builds its batched environment from its
+// config section and a TaskContext, and lists the reward-shaping baseline it trains with (its
+// config section's keys: config/task_sections.h).
 #pragma once
 
 #include <memory>
@@ -9,20 +10,12 @@
 
 #include "dppo/config/train_config.h"
 #include "dppo/env/vec_env.h"
+#include "dppo/tasks/task_interface.h"
 
 namespace dppo {
 
-struct TaskOptions {
-  bool evaluation = false;  // deterministic evaluation setup (no randomisation beyond the task's)
-  std::optional<double>
-      beta;  // fixed beta for every env; otherwise sampled from the training range
-};
-
-// A reward-shaping baseline of the paper (PPO1, PPO2): a method of its own, reported at its betas.
-struct RewardShapingBaseline {
-  std::string name;
-  std::vector<double> sweep_betas;
-};
+// The run-wide settings of a config that its task's envs depend on.
+TaskContext task_context(const TrainConfig& config);
 
 std::vector<std::string> task_names();
 // Both throw std::invalid_argument naming the known tasks for an unknown name.

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "dppo/config/field.h"
 #include "dppo/config/train_config.h"
+#include "dppo/util/field.h"
 
 namespace dppo {
 

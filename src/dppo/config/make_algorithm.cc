@@ -1,4 +1,4 @@
-#include "dppo/algo/make_algorithm.h"
+#include "dppo/config/make_algorithm.h"
 
 #include "dppo/algo/algorithm_traits.h"
 #include "dppo/algo/ppo.h"
@@ -10,6 +10,10 @@ PolicyShape policy_shape(const TrainConfig& config, const EnvSpec& spec) {
   const bool off_policy = algorithm_traits(config.algorithm).off_policy;
   return {spec.num_obs, spec.num_actions, spec.beta_column, config.critic.outputs(),
           off_policy ? config.sac.action_limit : 0.0};
+}
+
+double discount(const TrainConfig& config) {
+  return algorithm_traits(config.algorithm).off_policy ? config.sac.gamma : config.ppo.gamma;
 }
 
 std::unique_ptr<Algorithm> make_algorithm(const TrainConfig& config, const EnvSpec& spec,
