@@ -31,6 +31,10 @@ add_test(NAME Embedding.AddSubdirectoryConsumerConfigures
 set_tests_properties(Embedding.FindPackageConsumerBuildsAndRuns
                      Embedding.AddSubdirectoryConsumerConfigures PROPERTIES TIMEOUT 600)
 
+# the rooms of src/dppo/ include each other without a cycle (docs/design.md)
+add_test(NAME Design.RoomsIncludeEachOtherWithoutACycle
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/room_layers.py ${PROJECT_SOURCE_DIR})
+
 # the report page in a real browser (headless Chromium): every figure loads, the page is not blank
 add_test(NAME Report.PageLoadsInHeadlessChromium
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py ${PROJECT_SOURCE_DIR}
