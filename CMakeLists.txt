@@ -35,6 +35,13 @@ find_package(Boost REQUIRED)
 find_path(GLOO_INCLUDE_DIR gloo/algorithm.h REQUIRED)
 find_library(GLOO_LIBRARY gloo REQUIRED)
 
+# ccache caches files compiled with GCC's precompiled header only when the preprocessed output
+# names the header (-fpch-preprocess) and it may ignore the header's defines and time macros
+# (CCACHE_SLOPPINESS, set by scripts/build.sh); without both every such file is uncacheable
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fpch-preprocess)
+endif()
+
 file(GLOB_RECURSE DPPO_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/dppo/*.cc)
 list(FILTER DPPO_SOURCES EXCLUDE REGEX "src/dppo/viz/|tensorboard_writer.cc|util/files.cc")
 # TensorBoard event files: TensorBoard's messages (proto/tensorboard/event.proto) compiled by
