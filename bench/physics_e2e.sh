@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # End-to-end training speed (collection + update) of DPPO-Wang on rough terrain under two physics
 # settings, alternated ROUNDS times on the same machine: the model file's
-# (configs/locomotion_rough.toml with configs/physics/model_file.toml) and a candidate (configs/CANDIDATE.toml, by default the
-# recipe's own: dppo's collider, Newton 5); env steps per second over iterations 2..ITERATIONS of
-# fresh runs, from their own metrics (start-up and the first update left out), and the update's
-# share of the time.
-#   [DPPO=binary] bench/physics_e2e.sh [ITERATIONS=5] [ROUNDS=2] [THREADS=2] [CANDIDATE=locomotion_rough]
+# (configs/locomotion_rough.toml with configs/physics/model_file.toml) and a candidate
+# (configs/CANDIDATE.toml, by default the recipe's own: dppo's collider, Newton 5); env steps per
+# second over iterations 2..ITERATIONS of fresh runs, from their own metrics (start-up and the
+# first update left out), and the update's share of the time.
+#   [DPPO=binary] bench/physics_e2e.sh [ITERATIONS=5] [ROUNDS=2] [THREADS=2] [CANDIDATE]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dppo="${DPPO:-build/dppo}"
