@@ -29,12 +29,12 @@ restore_run() {
 # to 100 for the runs kept from before N became 200). On rough terrain the experiments' methods
 # train under the model file's physics, as every run they compare with (configs/physics/).
 method_config() {
-  local physics=""
-  [ "$1" = rough ] && physics="--config configs/physics/model_file.toml "
   if [ -f "configs/$1/$2.toml" ]; then
     echo "--config configs/$1/$2.toml"
   elif [ -f "configs/methods/$2.toml" ]; then
-    echo "--config configs/locomotion_$1.toml $physics--config configs/methods/$2.toml"
+    local physics=""
+    [ "$1" = rough ] && physics=" --config configs/physics/model_file.toml"
+    echo "--config configs/locomotion_$1.toml$physics --config configs/methods/$2.toml"
   else
     echo "no config for '$2' on $1 terrain (configs/methods/$2.toml, configs/$1/$2.toml)" >&2
     return 1
