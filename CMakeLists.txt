@@ -58,12 +58,31 @@ target_include_directories(dppo_events PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE
                                        PRIVATE ${DPPO_PROTO_OUT})
 target_link_libraries(dppo_events PUBLIC protobuf::libprotobuf PRIVATE Boost::headers)
 target_compile_options(dppo_events PRIVATE -Wall -Wextra -Wno-unused-parameter)
-# the robot model file is compiled into the library (no install paths to find at run time)
-set(DPPO_ROBOT_XML ${PROJECT_SOURCE_DIR}/src/dppo/tasks/locomotion/anymal_c.xml)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DPPO_ROBOT_XML})
-file(READ ${DPPO_ROBOT_XML} DPPO_ROBOT_XML_TEXT)
-configure_file(cmake/robot_xml.cc.in ${PROJECT_BINARY_DIR}/generated/robot_xml.cc @ONLY)
-add_library(dppo STATIC ${DPPO_SOURCES} ${PROJECT_BINARY_DIR}/generated/robot_xml.cc)
+# the robot files are compiled into the library (no install paths to find at run time); the two
+# files from legged_gym are checked against the sha256 of their provenance
+# (assets/robots/anymal_c/README.md) where they are read
+set(DPPO_ROBOT_DIR ${PROJECT_SOURCE_DIR}/src/dppo/tasks/locomotion)
+set(DPPO_ASSETS ${PROJECT_SOURCE_DIR}/assets/robots/anymal_c)
+foreach(asset "anymal_c.urdf;f94f7fee1dedfda4face86c864a1db255c0c198f5ce685ce3ba0395c50306186"
+              "anydrive_v3_lstm.pt;21e596737788d7328f28513643e88775a62ef60bf31bdbd0b8fc796928bdb135")
+  list(GET asset 0 name)
+  list(GET asset 1 expected)
+  file(SHA256 ${DPPO_ASSETS}/${name} actual)
+  if(NOT actual STREQUAL expected)
+    message(FATAL_ERROR "${DPPO_ASSETS}/${name}: sha256 ${actual}, expected ${expected} "
+                        "(legged_gym's file, assets/robots/anymal_c/README.md)")
+  endif()
+endforeach()
+set(DPPO_ANYDRIVE_SHA256 21e596737788d7328f28513643e88775a62ef60bf31bdbd0b8fc796928bdb135)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DPPO_ROBOT_DIR}/anymal_c.xml
+             ${DPPO_ROBOT_DIR}/anymal_c_like.xml ${DPPO_ASSETS}/anydrive_v3_lstm.pt
+             ${DPPO_ASSETS}/anymal_c.urdf)
+file(READ ${DPPO_ROBOT_DIR}/anymal_c.xml DPPO_ANYMAL_C_XML_TEXT)
+file(READ ${DPPO_ROBOT_DIR}/anymal_c_like.xml DPPO_ANYMAL_C_LIKE_XML_TEXT)
+file(READ ${DPPO_ASSETS}/anydrive_v3_lstm.pt DPPO_ANYDRIVE_HEX HEX)
+string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," DPPO_ANYDRIVE_BYTES "${DPPO_ANYDRIVE_HEX}")
+configure_file(cmake/robot_assets.cc.in ${PROJECT_BINARY_DIR}/generated/robot_assets.cc @ONLY)
+add_library(dppo STATIC ${DPPO_SOURCES} ${PROJECT_BINARY_DIR}/generated/robot_assets.cc)
 add_library(dppo::dppo ALIAS dppo)
 target_include_directories(dppo PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
                                        $<INSTALL_INTERFACE:include>)
@@ -83,6 +102,11 @@ target_precompile_headers(dppo PRIVATE <torch/torch.h>)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/dppo/util/parallel.cc PROPERTIES
                             COMPILE_OPTIONS "${OpenMP_CXX_FLAGS}" SKIP_PRECOMPILE_HEADERS ON)
 target_link_libraries(dppo PUBLIC ${OpenMP_CXX_LIBRARIES})
+# the actuator network's activations: with fast math, GCC vectorises its exp loops with glibc's
+# vector math (libmvec: math.h declares it under __FAST_MATH__); -fopenmp-simd honours the
+# loops' `omp simd` without the OpenMP runtime; every input of the network is finite
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/dppo/tasks/locomotion/lstm_actuator.cc
+                            PROPERTIES COMPILE_OPTIONS "-ffast-math;-fopenmp-simd")
 
 file(GLOB DPPO_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cc)
 if(DPPO_WITH_VIZ)
@@ -106,6 +130,9 @@ if(DPPO_WITH_VIZ)
   target_compile_definitions(dppo_cli PRIVATE DPPO_WITH_VIZ)
 endif()
 target_precompile_headers(dppo_cli REUSE_FROM dppo)
+# the quadruped's model file from its URDF (tools/urdf_to_mjcf.cc)
+add_executable(urdf_to_mjcf tools/urdf_to_mjcf.cc)
+target_link_libraries(urdf_to_mjcf PRIVATE dppo)
 # `dppo --version`: the version and the commit it was built from (read when CMake configures,
 # which scripts/build.sh does at every build)
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -44,7 +44,7 @@ int run_export_scene(const SceneArgs& args) {
   const std::filesystem::path hfield_path = out.parent_path() / hfield;
   if (terrain) write_file_atomically(hfield_path, hfield_file_bytes(terrain->field));
   write_file_atomically(
-      out, export_scene_xml(terrain, config.locomotion.control,
+      out, export_scene_xml(terrain, config.locomotion,
                             {scene.start.x, scene.start.y, ground, scene.start.yaw}, hfield));
   std::cout << "wrote " << out.string() << (terrain ? " and " + hfield_path.string() : "")
             << ": scene " << scene.name << ", the robot at its start (keyframe \"start\"); open "

@@ -102,7 +102,8 @@ int run_train(const TrainArgs& args) {
   if (has_own && !args.start_from.empty()) {
     config = args.config.resolve(checkpoint_config(args.start_from));
   } else if (has_own) {
-    config = args.config.resolve(args.resume ? (dir / "config.toml").string() : "");
+    config = args.config.resolve(args.resume ? read_saved_config((dir / "config.toml").string())
+                                             : TrainConfig{});
   }
   if (!collective->alone()) {
     config = agree_on_config(*collective, config, has_own, args.config.threads);

@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
   TerrainConfig config;
   config.type = "stairs_down";
   config.cols = 1;
-  const ControlConfig control;
+  const LocomotionConfig robot;  // the default robot and its control
   std::printf(
       "stairs_down, %d robots within +-%.1f m x %d sim steps, joint targets +-%.2f rad, "
       "%d box tiles, 1 thread\n",
@@ -138,7 +138,7 @@ int main(int argc, char** argv) {
       "level | step m | height field: steps/s collision contacts upright | boxes: "
       "steps/s collision contacts upright | boxes / hfield\n");
   const Terrain terrain = generate_terrain(config, 1);
-  const MjModelPtr hfield = build_scene(&terrain, control);
+  const MjModelPtr hfield = build_scene(&terrain, robot);
   for (int level : levels) {
     const auto& o = terrain.origin(level, 0);
     const double d = static_cast<double>(level) / config.rows;
@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
         std::round((0.05 + 0.18 * d) / config.vertical_scale) * config.vertical_scale;
     const double half = 0.5 * config.tile_length;
     const int top = static_cast<int>((half - 0.5 * config.platform_size) / 0.31);
-    std::string xml = robot_xml();
+    std::string xml = robot_xml(robot.robot);
     const auto floor = xml.find("<geom name=\"floor\"");
     const auto end = xml.find("/>", floor) + 2;
     std::string geoms;

@@ -26,15 +26,24 @@ restore_run() {
 # method_config TERRAIN METHOD: the --config arguments of METHOD on TERRAIN (flat | rough): the
 # terrain's file then the method's (configs/locomotion_TERRAIN.toml, configs/methods/METHOD.toml),
 # or configs/TERRAIN/METHOD.toml where the terrain has its own variant (a physics setting, N pinned
-# to 100 for the runs kept from before N became 200). On rough terrain the experiments' methods
-# train under the model file's physics, as every run they compare with (configs/physics/).
+# to 100 for the runs kept from before N became 200). The experiments' methods train on the robot
+# of every run they compare with, the ANYmal-C-like model with PD motors (configs/robots/), and on
+# rough terrain under the model file's physics (configs/physics/). With ROBOT=anymal_c they train
+# the recipe as it is: ANYbotics' URDF with legged_gym's actuator network, the recipe's physics.
 method_config() {
-  if [ -f "configs/$1/$2.toml" ]; then
+  if [ "${ROBOT:-anymal_c_like}" = anymal_c ]; then
+    [ -f "configs/methods/$2.toml" ] || {
+      echo "no config for '$2' (configs/methods/$2.toml)" >&2
+      return 1
+    }
+    echo "--config configs/locomotion_$1.toml --config configs/methods/$2.toml"
+  elif [ -f "configs/$1/$2.toml" ]; then
     echo "--config configs/$1/$2.toml"
   elif [ -f "configs/methods/$2.toml" ]; then
     local physics=""
     [ "$1" = rough ] && physics=" --config configs/physics/model_file.toml"
-    echo "--config configs/locomotion_$1.toml$physics --config configs/methods/$2.toml"
+    echo "--config configs/locomotion_$1.toml --config configs/robots/anymal_c_like.toml$physics" \
+      "--config configs/methods/$2.toml"
   else
     echo "no config for '$2' on $1 terrain (configs/methods/$2.toml, configs/$1/$2.toml)" >&2
     return 1

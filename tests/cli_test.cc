@@ -443,7 +443,7 @@ TEST(Cli, ExportedScenesLoadInMuJoCoWithTheSimulatedTerrain) {
   mjModel* loaded = mj_loadXML((dir / "course.xml").c_str(), nullptr, error, sizeof error);
   ASSERT_NE(loaded, nullptr) << error;
   const PlayScene scene = make_play_scene("course", TerrainConfig{}, 1);
-  const MjModelPtr simulated = build_scene(&*scene.terrain, ControlConfig{});
+  const MjModelPtr simulated = build_scene(&*scene.terrain, LocomotionConfig{});
   ASSERT_EQ(loaded->nhfielddata, simulated->nhfielddata);
   float worst = 0;
   for (int k = 0; k < loaded->nhfielddata; ++k) {

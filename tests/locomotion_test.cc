@@ -24,7 +24,7 @@ TerrainConfig small_terrain() {
 
 TEST(Terrain, HeightsMatchMuJoCosCollisionSurface) {
   const Terrain terrain = generate_terrain(small_terrain(), 3);
-  const MjModelPtr model = build_scene(&terrain, ControlConfig{});
+  const MjModelPtr model = build_scene(&terrain, LocomotionConfig{});
   MjDataPtr data(mj_makeData(model.get()));
   mj_forward(model.get(), data.get());
   const int floor = mj_name2id(model.get(), mjOBJ_GEOM, "floor");
@@ -202,9 +202,11 @@ struct Stand {
   bool terminated = false;
   double height = 0;
 };
-Stand stand(const std::string& task, int steps) {
+Stand stand(const std::string& task, int steps, const std::string& robot = "anymal_c") {
   TrainConfig config;
   config.task = task;
+  config.locomotion.robot = robot;
+  if (robot == "anymal_c_like") config.locomotion.control.actuator = "pd";
   config.locomotion.terrain = small_terrain();
   TaskOptions options{true, 0.5};
   auto world = make_locomotion_world(config.locomotion, task_context(config), options,
@@ -221,12 +223,17 @@ Stand stand(const std::string& task, int steps) {
 }
 
 TEST(LocomotionEnv, DefaultPoseStandsOnFlatGroundAndOnATilePlatform) {
-  for (const std::string task : {"locomotion_flat", "locomotion_rough"}) {
-    const Stand s = stand(task, 150);  // 3 s
-    EXPECT_FALSE(s.terminated) << task;
-    EXPECT_EQ(s.steps, 150);
-    if (task == "locomotion_flat") {
-      EXPECT_GT(s.height, 0.5) << task;
+  // the URDF's robot on its actuator network, and the old model on PD motors
+  for (const std::string robot : {"anymal_c", "anymal_c_like"}) {
+    for (const std::string task : {"locomotion_flat", "locomotion_rough"}) {
+      const Stand s = stand(task, 150, robot);  // 3 s
+      EXPECT_FALSE(s.terminated) << task << " " << robot;
+      EXPECT_EQ(s.steps, 150);
+      if (task == "locomotion_flat") {
+        // feet 0.519 m (URDF) / 0.567 m below the base at the default pose, 3 cm spheres
+        EXPECT_GT(s.height, 0.5) << task << " " << robot;
+        EXPECT_LT(s.height, robot == "anymal_c" ? 0.56 : 0.61) << task << " " << robot;
+      }
     }
   }
 }
@@ -422,8 +429,10 @@ TEST(LocomotionEnv, ContactOverflowIsCountedPerStep) {
     env.episode_metrics(metrics.data());
     return metrics.at(column);
   };
-  EXPECT_EQ(overflow(40), 0.0);  // anymal_c.xml's
-  EXPECT_GT(overflow(2), 0.8);   // every step but the first, when it touches down (8 of 9 here)
+  EXPECT_EQ(overflow(40), 0.0);  // the model files'
+  // every step after the one that touches down: the URDF's robot spawns 5 cm above its feet'
+  // reach and sinks in 19 steps, the last 13 with an overflow
+  EXPECT_GT(overflow(2), 0.6);
 }
 
 // rewards.termination is paid once, at a fall and not at a timeout, and is not part of the

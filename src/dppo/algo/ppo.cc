@@ -30,7 +30,10 @@ Ppo::Ppo(ActorCritic policy, const PpoConfig& ppo, const CriticConfig& critic, R
       learning_rate_(ppo.learning_rate),
       generator_(at::make_generator<at::CPUGeneratorImpl>(seed)),
       rollout_(steps_per_env, num_envs, policy_->shape()),
-      collective_(std::move(collective)) {}
+      collective_(std::move(collective)),
+      calibration_(
+          num_envs, critic.outputs(), ppo.gamma,
+          {critic.distributional() ? critic.calibration_every : 0, critic.calibration_window}) {}
 
 torch::Tensor Ppo::act(const torch::Tensor& raw) {
   torch::NoGradGuard no_grad;
@@ -60,10 +63,13 @@ void Ppo::process_env_step(const EnvStep& step) {
   r.timed_out[t] = step.timed_out;
   // critic outputs at the true final observation of timed-out episodes, for bootstrapping
   const auto index = r.timed_out[t].nonzero().squeeze(1);
-  if (index.numel() == 0) return;
-  const auto values =
-      policy_->critic_values(policy_->normalize(step.final_obs.index_select(0, index)));
-  r.at_timeout[t].index_copy_(0, index, values);
+  if (index.numel() > 0) {
+    const auto values =
+        policy_->critic_values(policy_->normalize(step.final_obs.index_select(0, index)));
+    r.at_timeout[t].index_copy_(0, index, values);
+  }
+  calibration_.observe_step(r.values[t], step.rewards, step.terminated, step.timed_out,
+                            r.at_timeout[t]);
 }
 
 UpdateStats Ppo::update(const torch::Tensor& raw_obs) {
@@ -76,6 +82,8 @@ UpdateStats Ppo::update(const torch::Tensor& raw_obs) {
   compute_targets(rollout_, generator_);
   UpdateStats stats = optimize(rollout_, generator_);
   stats.emplace_back("action_std", policy_->actor->std().mean().item<double>());
+  calibration_.end_iteration();
+  for (auto& s : calibration_.stats()) stats.push_back(std::move(s));
   return stats;
 }
 
@@ -87,6 +95,7 @@ void Ppo::save(torch::serialize::OutputArchive& archive) const {
   archive.write("optimizer", optimizer_archive);
   archive.write("generator", generator_.get_state());
   archive.write("learning_rate", torch::tensor(learning_rate_, torch::kFloat64));
+  calibration_.save(archive);
 }
 
 void Ppo::load(torch::serialize::InputArchive& archive) {
@@ -99,6 +108,7 @@ void Ppo::load(torch::serialize::InputArchive& archive) {
   generator_.set_state(generator_state);
   archive.read("learning_rate", lr);
   set_learning_rate(lr.item<double>());
+  calibration_.load(archive);
   step_ = 0;
 }
 

@@ -7,6 +7,7 @@
 #include "dppo/algo/algorithm.h"
 #include "dppo/algo/ppo_config.h"
 #include "dppo/algo/rollout.h"
+#include "dppo/algo/value_calibration.h"
 #include "dppo/distributed/collective.h"
 #include "dppo/risk/distortion.h"
 
@@ -57,6 +58,7 @@ class Ppo final : public Algorithm {
   Rollout rollout_;
   int64_t step_ = 0;  // next row of the rollout
   std::shared_ptr<Collective> collective_;
+  TrainingCalibration calibration_;  // of this rank's envs
 };
 
 }  // namespace dppo

@@ -27,6 +27,11 @@ struct CriticConfig {
   int energy_samples = 0;  // 0 = exact over all quantiles; > 0 = resample this many (authors: 100)
   double huber_kappa = 1.0;
   double sr_lambda = 1.0;  // SR(lambda) target mixing: 0 = 1-step, 1 = N-step
+  // calibration on training's own episodes (value_calibration.h), quantile kind only: each env's
+  // state every this many steps is resolved against its realised return (0 = off), the figures
+  // over the last calibration_window iterations
+  int calibration_every = 50;
+  int calibration_window = 10;
 
   bool distributional() const { return kind == CriticKind::kQuantile; }
   int outputs() const { return distributional() ? num_quantiles : 1; }

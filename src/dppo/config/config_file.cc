@@ -233,6 +233,24 @@ void apply_config_file(TrainConfig& config, const std::string& path) {
   apply_config_file(config, std::filesystem::path(path), 0);
 }
 
+TrainConfig saved_config_defaults() {
+  TrainConfig config;
+  config.locomotion.robot = "anymal_c_like";  // the only robot before the key existed
+  return config;
+}
+
+TrainConfig read_saved_config(const std::string& path) {
+  TrainConfig config = saved_config_defaults();
+  apply_config_file(config, path);
+  return config;
+}
+
+TrainConfig read_saved_config_text(std::string_view text, const std::string& source) {
+  TrainConfig config = saved_config_defaults();
+  apply_config_text(config, text, source);
+  return config;
+}
+
 namespace {
 bool is_toml(const std::string& text) {
   try {

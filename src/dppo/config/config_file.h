@@ -18,6 +18,12 @@ namespace dppo {
 void apply_config_file(TrainConfig& config, const std::string& path);
 // The same for TOML text; `source` names it in errors.
 void apply_config_text(TrainConfig& config, std::string_view text, const std::string& source);
+// A run's saved config (its config.toml, or the copy a checkpoint embeds) read back. A saved
+// config holds every key that existed when it was written, so a key added since takes the value
+// that was in effect before it existed, not today's default: locomotion.robot = anymal_c_like.
+TrainConfig saved_config_defaults();
+TrainConfig read_saved_config(const std::string& path);
+TrainConfig read_saved_config_text(std::string_view text, const std::string& source);
 // One `key=value` override (value in TOML syntax; a bare word is taken as a string).
 void apply_override(TrainConfig& config, std::string_view assignment);
 // An override of the world a trained policy of `task` runs in (eval, stepup, play, ...): the

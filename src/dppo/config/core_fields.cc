@@ -40,6 +40,12 @@ std::vector<Field> core_fields(TrainConfig& c) {
        "energy loss: 0 = exact over all samples, > 0 = resample this many", 0, 100000},
       {"critic.huber_kappa", &c.critic.huber_kappa, "quantile Huber threshold", 1e-9, 1e9},
       {"critic.sr_lambda", &c.critic.sr_lambda, "SR(lambda): 0 = 1-step, 1 = N-step targets", 0, 1},
+      {"critic.calibration_every", &c.critic.calibration_every,
+       "steps of an env between two states whose predicted quantiles are resolved against their "
+       "realised return (in-training calibration, critic/* metrics); 0 = off",
+       0, 1000000},
+      {"critic.calibration_window", &c.critic.calibration_window,
+       "iterations of resolved states the critic/* metrics are over", 1, 100000},
       {"ppo.epochs", &c.ppo.epochs, "passes over each rollout", 1, 1000},
       {"ppo.minibatches", &c.ppo.minibatches, "minibatches per epoch", 1, 100000},
       {"ppo.clip", &c.ppo.clip, "surrogate clip epsilon", 0, 10},

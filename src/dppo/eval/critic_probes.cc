@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dppo/algo/value_calibration.h"
+
 namespace dppo {
 
 bool ProbeTrace::read(const std::string& name) const {
@@ -32,6 +34,32 @@ namespace {
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<size_t>(p * v.size()))];
+}
+
+std::vector<OutcomeTail> outcome_tails(const std::string& name,
+                                       const std::vector<const ProbeTrace*>& traces) {
+  std::vector<OutcomeTail> tails;
+  for (const char* end : {"fell", "stopped", "succeeded"}) {
+    OutcomeTail tail{end};
+    for (const ProbeTrace* t : traces) {
+      if (t->end != end) continue;
+      for (const auto& r : t->readings()) {
+        if (r.name != name) continue;
+        const std::vector<float> q(r.quantiles.begin(), r.quantiles.end());
+        const double w = 1.0 / r.realised.size();
+        for (double g : r.realised) {
+          tail.below_q05 += w * share_below(q, g, 0.05);
+          tail.below_q25 += w * share_below(q, g, 0.25);
+          tail.below_q50 += w * share_below(q, g, 0.50);
+        }
+        ++tail.trials;
+      }
+    }
+    if (tail.trials == 0) continue;
+    tail.below_q05 /= tail.trials, tail.below_q25 /= tail.trials, tail.below_q50 /= tail.trials;
+    tails.push_back(tail);
+  }
+  return tails;
 }
 
 ProbeCalibration calibrate_one(const std::string& name,
@@ -68,6 +96,7 @@ ProbeCalibration calibrate_one(const std::string& name,
   }
   for (double g : realised) c.mean_realised += g / c.trials;
   c.realised_p05 = percentile(realised, 0.05), c.realised_p95 = percentile(realised, 0.95);
+  c.by_outcome = outcome_tails(name, traces);
   return c;
 }
 
@@ -85,6 +114,20 @@ std::vector<ProbeCalibration> calibrate_probes(const std::vector<const ProbeTrac
   return out;
 }
 
+namespace {
+Json outcomes(const std::vector<OutcomeTail>& tails) {
+  Json all = Json::array();
+  for (const auto& t : tails) {
+    all.push_back({{"end", t.end},
+                   {"trials", t.trials},
+                   {"below_q05", t.below_q05},
+                   {"below_q25", t.below_q25},
+                   {"below_q50", t.below_q50}});
+  }
+  return all;
+}
+}  // namespace
+
 Json probe_json(const std::vector<ProbeCalibration>& probes) {
   Json all = Json::array();
   for (const auto& p : probes) {
@@ -97,7 +140,8 @@ Json probe_json(const std::vector<ProbeCalibration>& probes) {
                    {"mean_predicted", p.mean_predicted},
                    {"mean_realised", p.mean_realised},
                    {"realised_p05", p.realised_p05},
-                   {"realised_p95", p.realised_p95}});
+                   {"realised_p95", p.realised_p95},
+                   {"by_outcome", outcomes(p.by_outcome)}});
   }
   return all;
 }

@@ -22,6 +22,8 @@ struct ProbeReading {
 // One trial's readings, its rewards until its end or its fall, and how it ended.
 class ProbeTrace {
  public:
+  std::string end;  // how the trial ended: "fell", "stopped" (neither fell nor got across) or
+                    // "succeeded" (set by tally)
   bool read(const std::string& name) const;  // has a reading of this name
   void add_reading(const std::string& name, std::vector<double> quantiles);
   void add_reward(double reward) { rewards_.push_back(reward); }
@@ -32,6 +34,15 @@ class ProbeTrace {
  private:
   std::vector<ProbeReading> readings_;
   std::vector<double> rewards_;
+};
+
+// The trials of one ending at a reading: the share of their realised returns below the
+// predicted 5%, 25% and 50% quantiles (the randomised PIT of algo/value_calibration.h). Falls a
+// critic sees coming lie in its low tail; a critic blind to them puts falls below every quantile.
+struct OutcomeTail {
+  std::string end;
+  int trials = 0;
+  double below_q05 = 0, below_q25 = 0, below_q50 = 0;
 };
 
 // Over the trials that have a reading of one name: the share of realised returns at or below
@@ -45,6 +56,7 @@ struct ProbeCalibration {
   std::vector<double> mean_quantiles;  // level by level
   double mean_predicted = 0, mean_realised = 0;
   double realised_p05 = 0, realised_p95 = 0;  // of the trials' realised returns
+  std::vector<OutcomeTail> by_outcome;        // falls, stops, successes (those present)
 };
 
 std::vector<ProbeCalibration> calibrate_probes(const std::vector<const ProbeTrace*>& traces);

@@ -116,10 +116,14 @@ std::string format_course(const std::vector<CourseRow>& rows) {
 }
 
 std::string course_json(const std::vector<CourseRow>& rows) {
+  std::vector<std::pair<std::string, const TrialOutcomes*>> cells;
+  for (const auto& r : rows) cells.emplace_back(r.route, &r.outcomes);
+  const auto pooled = pooled_probes(cells);  // over the betas of each route
   Json all = Json::array();
-  for (const auto& r : rows) {
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const auto& r = rows[k];
     Json row = {{"route", r.route}, {"beta", r.beta}, {"duration_s", r.duration}};
-    add_outcome_json(r.outcomes, row);
+    add_outcome_json(r.outcomes, row, pooled[k]);
     all.push_back(row);
   }
   return json_text(all);

@@ -75,10 +75,13 @@ std::string format_step_up(const std::vector<StepUpRow>& rows) {
 }
 
 std::string step_up_json(const std::vector<StepUpRow>& rows) {
+  std::vector<std::pair<std::string, const TrialOutcomes*>> cells;
+  for (const auto& r : rows) cells.emplace_back(std::to_string(r.height), &r.outcomes);
+  const auto pooled = pooled_probes(cells);  // over the betas of each height
   Json all = Json::array();
-  for (const auto& r : rows) {
-    Json row = {{"step_height", r.height}, {"beta", r.beta}};
-    add_outcome_json(r.outcomes, row);
+  for (size_t k = 0; k < rows.size(); ++k) {
+    Json row = {{"step_height", rows[k].height}, {"beta", rows[k].beta}};
+    add_outcome_json(rows[k].outcomes, row, pooled[k]);
     all.push_back(row);
   }
   return json_text(all);

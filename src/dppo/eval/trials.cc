@@ -68,10 +68,28 @@ TrialOutcomes tally(const std::vector<TrialRecord>& records) {
   }
   if (successes > 0) o.mean_success_time /= successes;
   o.approach = approach_values(records);
+  for (const auto& r : records) {
+    o.traces.push_back(r.probes);
+    o.traces.back().end = r.fell ? "fell" : r.succeeded ? "succeeded" : "stopped";
+  }
   std::vector<const ProbeTrace*> traces;
-  for (const auto& r : records) traces.push_back(&r.probes);
+  for (const auto& t : o.traces) traces.push_back(&t);
   o.probes = calibrate_probes(traces);
   return o;
+}
+
+std::vector<std::vector<ProbeCalibration>> pooled_probes(
+    const std::vector<std::pair<std::string, const TrialOutcomes*>>& cells) {
+  std::vector<std::vector<ProbeCalibration>> pooled;
+  for (const auto& [key, outcomes] : cells) {
+    std::vector<const ProbeTrace*> traces;
+    for (const auto& [other, o] : cells) {
+      if (other != key) continue;
+      for (const auto& t : o->traces) traces.push_back(&t);
+    }
+    pooled.push_back(calibrate_probes(traces));
+  }
+  return pooled;
 }
 
 std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher& watch) {
@@ -159,7 +177,8 @@ std::string outcome_columns(const TrialOutcomes& o) {
   return line;
 }
 
-void add_outcome_json(const TrialOutcomes& o, Json& row) {
+void add_outcome_json(const TrialOutcomes& o, Json& row,
+                      const std::vector<ProbeCalibration>& pooled) {
   row["trials"] = o.trials;
   row["refusal"] = o.refusal;
   row["failure"] = o.failure;
@@ -167,6 +186,7 @@ void add_outcome_json(const TrialOutcomes& o, Json& row) {
   row["fell"] = o.fell;
   row["mean_success_time_s"] = o.mean_success_time;
   if (!o.probes.empty()) row["critic_probes"] = probe_json(o.probes);
+  if (!pooled.empty()) row["critic_probes_pooled"] = probe_json(pooled);
   const auto ends = [](const std::vector<TrialOutcomes::End>& list) {
     Json all = Json::array();
     for (const auto& e : list) {

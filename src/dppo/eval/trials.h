@@ -52,6 +52,7 @@ struct TrialOutcomes {
   double mean_success_time = 0;                  // s, over the successes (0 if none)
   ApproachValues approach;
   std::vector<ProbeCalibration> probes;
+  std::vector<ProbeTrace> traces;  // the trials' own, each with its end (to pool over cells)
   // where a trial ended and how fast it went: a refusal that stopped at the obstacle or one that
   // never walked, a failure that stalled on it or drifted off
   struct End {
@@ -63,6 +64,11 @@ struct TrialOutcomes {
 };
 
 TrialOutcomes tally(const std::vector<TrialRecord>& records);
+// The probes of several cells' trials together: a beta-blind critic predicts the mixture over the
+// betas training draws, so its calibration is read over the trials of every beta of a height or
+// route (`key` names the cell's height or route; cells of the same key are pooled).
+std::vector<std::vector<ProbeCalibration>> pooled_probes(
+    const std::vector<std::pair<std::string, const TrialOutcomes*>>& cells);
 
 struct TrialSetup {
   std::string checkpoint;
@@ -111,6 +117,7 @@ std::vector<SpawnPose> spread_starts(int trials, double back, double across, uin
 // The outcomes as table columns (trials refusal failure success fell) and as JSON members.
 std::string outcome_columns_header();
 std::string outcome_columns(const TrialOutcomes& o);
-void add_outcome_json(const TrialOutcomes& o, Json& row);
+void add_outcome_json(const TrialOutcomes& o, Json& row,
+                      const std::vector<ProbeCalibration>& pooled = {});
 
 }  // namespace dppo

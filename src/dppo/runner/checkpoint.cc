@@ -98,9 +98,7 @@ TrainConfig read_config(torch::serialize::InputArchive& archive,
                         const std::filesystem::path& path) {
   c10::IValue text;
   archive.read("config", text);
-  TrainConfig config;
-  apply_config_text(config, text.toStringRef(), path.string() + " (embedded config)");
-  return config;
+  return read_saved_config_text(text.toStringRef(), path.string() + " (embedded config)");
 }
 
 TrainingState read_state(torch::serialize::InputArchive& archive) {

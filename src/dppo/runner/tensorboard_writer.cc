@@ -55,8 +55,9 @@ std::string tensorboard_tag(const std::string& metric) {
       {"total_steps", "Perf/total_steps"},
   };
   if (const auto it = tags.find(metric); it != tags.end()) return it->second;
-  const std::string episode = "episode/";
+  const std::string episode = "episode/", critic = "critic/";
   if (metric.rfind(episode, 0) == 0) return "Episode/" + metric.substr(episode.size());
+  if (metric.rfind(critic, 0) == 0) return "Critic/" + metric.substr(critic.size());
   return "Train/" + metric;
 }
 

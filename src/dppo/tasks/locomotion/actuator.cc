@@ -4,7 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <stdexcept>
+
+#include "dppo/tasks/locomotion/lstm_actuator.h"
+#include "dppo/util/files.h"
 
 namespace dppo {
 
@@ -76,9 +81,27 @@ class NetworkActuator final : public Actuator {
   at::Tensor history_;
 };
 
+// An LSTM actuator file's weights, read once per process and path (every env of a batch has its
+// own actuator state, all share the weights).
+std::shared_ptr<const LstmActuatorWeights> lstm_weights(const std::string& path) {
+  if (path.empty()) return anydrive_v3_weights();
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_ptr<const LstmActuatorWeights>> read;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& weights = read[path];
+  if (!weights) {
+    const std::string source = "control.actuator_network '" + path + "'";
+    weights = read_lstm_actuator(read_regular_file(path, 64 << 20), source);
+  }
+  return weights;
+}
+
 }  // namespace
 
 std::unique_ptr<Actuator> make_actuator(const ControlConfig& control) {
+  if (control.actuator == "lstm") {
+    return std::make_unique<LstmActuator>(lstm_weights(control.actuator_network));
+  }
   if (control.actuator == "pd") return std::make_unique<PdActuator>(control.kp, control.kd);
   if (control.actuator == "network") {
     if (control.actuator_network.empty()) {
@@ -87,8 +110,8 @@ std::unique_ptr<Actuator> make_actuator(const ControlConfig& control) {
     }
     return std::make_unique<NetworkActuator>(control.actuator_network);
   }
-  throw std::runtime_error("control.actuator: expected pd or network, got '" + control.actuator +
-                           "'");
+  throw std::runtime_error("control.actuator: expected lstm, pd or network, got '" +
+                           control.actuator + "'");
 }
 
 }  // namespace dppo

@@ -1,5 +1,6 @@
 // Actuator models: joint torques from the position error and velocity, evaluated at every sim
-// step. PD is the default; a learned actuator network (TorchScript) can replace it.
+// step: legged_gym's LSTM actuator network (the default, lstm_actuator.h), PD, or an MLP actuator
+// network over a history (TorchScript).
 #pragma once
 
 #include <memory>
@@ -32,8 +33,8 @@ class PdActuator final : public Actuator {
 // not limited below torque_limit.
 double motor_torque(double torque, double velocity, const ControlConfig& control);
 
-// The actuator of a config (control.actuator pd | network); throws std::runtime_error naming
-// control.actuator_network when the network cannot be loaded or has the wrong shape.
+// The actuator of a config (control.actuator lstm | pd | network); throws std::runtime_error
+// naming control.actuator_network when the network cannot be loaded or has the wrong shape.
 std::unique_ptr<Actuator> make_actuator(const ControlConfig& control);
 
 // Rows of the network actuator's input: for each joint, [error_t, error_t-1, error_t-2,

@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "dppo/tasks/locomotion/lstm_actuator.h"
 #include "dppo/tasks/locomotion/observation.h"
 #include "dppo/tasks/locomotion/robot.h"
 
@@ -34,6 +35,38 @@ Json observation_layout(bool height_scan) {
   return parts;
 }
 
+Json robot_model(const std::string& robot) {
+  if (robot == "anymal_c") {
+    return "ANYmal C, ANYbotics' URDF as legged_gym ships it (52.13 kg; "
+           "src/dppo/tasks/locomotion/anymal_c.xml from assets/robots/anymal_c/anymal_c.urdf)";
+  }
+  return "an ANYmal-C-like model written from public facts (47.4 kg; "
+         "src/dppo/tasks/locomotion/anymal_c_like.xml)";
+}
+
+// The actuator model the policy was trained with: a deployment must reproduce it.
+Json actuator_model(const ControlConfig& c) {
+  if (c.actuator == "pd") {
+    return {{"kind", "pd"},
+            {"meaning",
+             "torque = kp (target - q) - kd dq, clipped to +-torque_limit, at every "
+             "physics step"}};
+  }
+  Json a = {{"kind", c.actuator}, {"file", c.actuator_network}};
+  if (c.actuator == "lstm") {
+    if (c.actuator_network.empty()) {
+      a["file"] = "anydrive_v3_lstm.pt (legged_gym's ANYdrive v3 network, built in)";
+      a["sha256"] = anydrive_v3_sha256();
+    }
+    a["meaning"] =
+        "torque = network(position error = target - q, velocity = dq), one 2-layer LSTM state "
+        "per joint, zeroed at reset, at every physics step, clipped to +-torque_limit";
+  } else {
+    a["meaning"] = "torque = network([12, 6] history of 3 errors and 3 velocities)";
+  }
+  return a;
+}
+
 }  // namespace
 
 Json locomotion_deployment(const LocomotionConfig& config, bool height_scan) {
@@ -43,14 +76,13 @@ Json locomotion_deployment(const LocomotionConfig& config, bool height_scan) {
   const auto& pose = default_joint_angles();
   const auto& c = config.control;
   return {
-      {"robot", "ANYmal C (legged_gym's model, src/dppo/tasks/locomotion/anymal_c.xml)"},
+      {"robot", config.robot},
+      {"robot_model", robot_model(config.robot)},
       {"joint_order", joints},
       {"default_joint_pos", std::vector<double>(pose.begin(), pose.end())},
       {"action", "joint position target = default_joint_pos + action_scale * action"},
       {"action_scale", c.action_scale},
-      {"actuator", c.actuator == "pd" ? "PD: torque = kp (target - q) - kd dq, clipped to "
-                                        "+-torque_limit, at every physics step"
-                                      : "an actuator network (" + c.actuator_network + ")"},
+      {"actuator", actuator_model(c)},
       {"kp", c.kp},
       {"kd", c.kd},
       {"torque_limit", c.torque_limit},

@@ -28,6 +28,13 @@ std::vector<Field> locomotion_fields(LocomotionConfig& c) {
   auto& dr = c.domain_rand;
   const std::string scale = "reward scale per second (x policy dt), 0 drops the term: ";
   return {
+      {"locomotion.robot",
+       &c.robot,
+       "robot model: anymal_c (ANYbotics' URDF, legged_gym's) | anymal_c_like (the model of the "
+       "runs kept from before the URDF)",
+       -kInf,
+       kInf,
+       {"anymal_c", "anymal_c_like"}},
       {"locomotion.episode_length", &c.episode_length, "s, episode length before a timeout", 0.02,
        1e6},
       {"locomotion.eval_robots_per_tile", &c.eval_robots_per_tile,
@@ -67,12 +74,14 @@ std::vector<Field> locomotion_fields(LocomotionConfig& c) {
       {"locomotion.control.decimation", &ctl.decimation, "physics steps per policy step", 1, 100},
       {"locomotion.control.actuator",
        &ctl.actuator,
-       "actuator model",
+       "actuator model: lstm (legged_gym's learned ANYdrive network) | pd | network",
        -kInf,
        kInf,
-       {"pd", "network"}},
+       {"lstm", "pd", "network"}},
       {"locomotion.control.actuator_network", &ctl.actuator_network,
-       "TorchScript file of the network actuator: [12, 6] (3 errors, 3 velocities) -> 12 torques"},
+       "TorchScript file of the actuator network: lstm, an LSTM(2, 8, 2) + Linear(8, 1) module "
+       "as legged_gym's (empty: its ANYdrive v3 network, built in); network, [12, 6] (3 errors, "
+       "3 velocities) -> 12 torques"},
       {"locomotion.physics.cone",
        &ph.cone,
        "MuJoCo friction cones",

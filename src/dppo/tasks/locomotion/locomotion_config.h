@@ -51,8 +51,12 @@ struct ControlConfig {
   double action_scale = 0.5;     // rad per unit action, around the default pose
   double sim_dt = 0.005;         // s
   int decimation = 4;            // sim steps per policy step (50 Hz)
-  std::string actuator = "pd";   // pd | network (a TorchScript actuator model)
-  std::string actuator_network;  // file of the network actuator
+  // lstm: legged_gym's learned actuator (a 2-layer LSTM per joint, lstm_actuator.h) | pd |
+  // network (a TorchScript MLP over a history of errors and velocities, actuator.h)
+  std::string actuator = "lstm";
+  // the network's TorchScript file; for lstm, empty = legged_gym's ANYdrive v3 network
+  // (assets/robots/anymal_c/anydrive_v3_lstm.pt, compiled in)
+  std::string actuator_network;
 };
 
 // MuJoCo's solver and contact settings, applied to the model file's. Defaults: the model file's
@@ -149,6 +153,10 @@ struct DomainRandConfig {
 };
 
 struct LocomotionConfig {
+  // anymal_c: ANYbotics' URDF as legged_gym loads it (anymal_c.xml, 52.1 kg) | anymal_c_like: the
+  // model written from public facts that every run kept before the URDF trained on (47.4 kg,
+  // feet 7.5 cm nearer the base in x and 10 cm in y, configs/robots/anymal_c_like.toml)
+  std::string robot = "anymal_c";
   TerrainConfig terrain;
   ControlConfig control;
   PhysicsConfig physics;

@@ -27,7 +27,7 @@ std::shared_ptr<const LocomotionWorld> make_locomotion_world(const LocomotionCon
   world->beta_range = context.beta_range;
   world->terrain = std::move(terrain);
   world->height_scan = height_scan;
-  world->models.push_back(build_scene(world->field() ? &*world->terrain : nullptr, config.control));
+  world->models.push_back(build_scene(world->field() ? &*world->terrain : nullptr, config));
   world->index = index_robot(world->models[0].get());
   apply_physics(world->models[0].get(), world->index, config.physics);
   // evaluation is deterministic unless eval_randomize keeps training's randomisation

@@ -1,0 +1,108 @@
+#!/usr/bin/env bash
+# The paper's robot: ANYbotics' URDF with legged_gym's ANYdrive actuator network (the default of
+# every locomotion task), trained and measured as the runs kept before it were, across sessions
+# and machines. Every stage continues where the last session stopped and is skipped when done:
+#   experiments/anymal_c.sh train   the runs in order: rough DPPO-Wang seed 1 to 1500 iterations
+#                                   (legged_gym's rough budget), seed 2 to 300 (experiment B's),
+#                                   flat DPPO-Wang and PPO seed 1 (experiment A's row)
+#   experiments/anymal_c.sh save    keep every run in results/anymal_c/ (latest checkpoint,
+#                                   config, every 10th metrics row)
+#   experiments/anymal_c.sh eval    the step-up at 27 / 41 cm and the obstacle course inside the
+#                                   training distribution (1.0 m/s; commands are drawn in
+#                                   [-1, 1] m/s), 40 trials, beta -1.5 / 0 / +1.5, mean and drawn
+#                                   actions; the risk sweep of each finished run
+# Runs go to runs/experiments/anymal_c/TERRAIN/METHOD/seedN (a run directory that is gone is
+# restored from results/anymal_c/ first). THREADS (default 2) threads per run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source experiments/lib.sh
+export ROBOT=anymal_c  # method_config: the recipe as it is, no pin to the old robot
+action="${1:-train}"
+dppo="${DPPO:-build/dppo}"
+threads="${THREADS:-2}"
+runs=runs/experiments/anymal_c
+kept=results/anymal_c
+
+# TERRAIN METHOD SEED ITERATIONS, in the order they train
+stages=(
+  "rough dppo_wang 1 1500"
+  "rough dppo_wang 2 300"
+  "flat dppo_wang 1 0"
+  "flat ppo 1 0"
+)
+
+# train_stage TERRAIN METHOD SEED ITERATIONS (0: the recipe's own)
+train_stage() {
+  local terrain="$1" method="$2" seed="$3" iterations="$4"
+  local run="$runs/$terrain/$method/seed$seed" keep="$kept/$terrain/$method/seed$seed"
+  restore_run "$run" "$keep"
+  local extra=(--set "seed=$seed")
+  [ "$iterations" -gt 0 ] && extra+=(--set "runner.iterations=$iterations")
+  if [ -f "$run/latest.pt" ]; then
+    local target
+    target=$(python3 -c 'import sys, tomllib; print(tomllib.load(open(sys.argv[1], "rb"))["runner"]["iterations"])' "$run/config.toml")
+    [ "$(last_iteration "$run/metrics.jsonl")" -ge "$target" ] && return 0
+    $dppo train --resume --out "$run" --threads "$threads"
+  else
+    # shellcheck disable=SC2046  # method_config prints --config FILE pairs
+    $dppo train $(method_config "$terrain" "$method") "${extra[@]}" --out "$run" \
+      --threads "$threads"
+  fi
+  keep_run "$run" "$keep"
+}
+
+# eval_run TERRAIN METHOD SEED: the tables of a kept run, each unless newer than its checkpoint
+eval_run() {
+  local keep="$kept/$1/$2/seed$3"
+  [ -f "$keep/latest.pt" ] || return 0
+  if stale "$keep/risk_table.json" "$keep/latest.pt"; then
+    local per_tile=()
+    [ "$1" = rough ] && per_tile=(--set locomotion.eval_robots_per_tile=1)
+    $dppo eval --checkpoint "$keep/latest.pt" --episodes 200 "${per_tile[@]}" \
+      --out "$keep/risk_table.json.tmp" > /dev/null && mv "$keep/risk_table.json.tmp" "$keep/risk_table.json"
+  fi
+  [ "$1" = rough ] || return 0
+  local actions out stochastic
+  for actions in mean drawn; do
+    stochastic=()
+    [ "$actions" = drawn ] && stochastic=(--stochastic)
+    out="$keep/step_up_1.0ms_$actions.json"
+    if stale "$out" "$keep/latest.pt"; then
+      $dppo stepup --checkpoint "$keep/latest.pt" --heights 0.27,0.41 --betas=-1.5,0,1.5 \
+        --trials 40 --speed 1.0 --seed 7 "${stochastic[@]}" --threads "$threads" \
+        --out "$out.tmp" > /dev/null && mv "$out.tmp" "$out"
+    fi
+    out="$keep/course_1.0ms_$actions.json"
+    if stale "$out" "$keep/latest.pt"; then
+      $dppo course --checkpoint "$keep/latest.pt" --betas=-1.5,0,1.5 --trials 40 --speed 1.0 \
+        --seed 7 "${stochastic[@]}" --threads "$threads" --out "$out.tmp" > /dev/null &&
+        mv "$out.tmp" "$out"
+    fi
+  done
+}
+
+case "$action" in
+  train)
+    for stage in "${stages[@]}"; do
+      # shellcheck disable=SC2086
+      train_stage $stage
+    done
+    ;;
+  save)
+    for stage in "${stages[@]}"; do
+      read -r terrain method seed _ <<< "$stage"
+      run="$runs/$terrain/$method/seed$seed"
+      [ -f "$run/latest.pt" ] && keep_run "$run" "$kept/$terrain/$method/seed$seed"
+    done
+    ;;
+  eval)
+    for stage in "${stages[@]}"; do
+      read -r terrain method seed _ <<< "$stage"
+      eval_run "$terrain" "$method" "$seed"
+    done
+    ;;
+  *)
+    echo "usage: experiments/anymal_c.sh train|save|eval" >&2
+    exit 2
+    ;;
+esac
