@@ -136,6 +136,8 @@ def main():
         ("training_time.png", "Training over time",
          lambda p: figures.training(runs, p, "elapsed_s")),
         ("reward_terms.png", "Reward terms", lambda p: figures.reward_terms(runs, p)),
+        ("critic_in_training.png", "The critic's calibration during training",
+         lambda p: figures.critic_in_training(runs, p)),
         ("risk_sweep.png", "Risk sweep", lambda p: figures.risk_sweep(tables, p)),
         ("step_up.png", "Step-up height sweep", lambda p: figures.step_up(tables, p)),
         ("step_approach.png", "The critic before the step",

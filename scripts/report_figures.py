@@ -137,6 +137,35 @@ def reward_terms(runs, path):
     return "Per-term episode rewards over iterations (mean per episode)."
 
 
+CRITIC_PANELS = [("critic/calibration_error", "calibration error (0 = calibrated)", None),
+                 ("critic/below_q05", "returns below the predicted 5% quantile", 0.05),
+                 ("critic/below_q01", "returns below the predicted 1% quantile", 0.01),
+                 ("critic/terminal_below_q05", "falls (terminal states) below the 5% quantile", None)]
+
+
+def critic_in_training(runs, path):
+    """The critic's calibration on training's own episodes (critic/* of metrics.jsonl)."""
+    panels = [p for p in CRITIC_PANELS if any(finite(r.get(p[0])) for run in runs for r in run.rows)]
+    if not panels:
+        return None
+    fig, axes = grid(len(panels))
+    for ax, (key, title, target) in zip(axes, panels):
+        for name, members in sorted(by_group(runs).items()):
+            xs, means, bands = group_curve(members, key, "iteration")
+            if xs:
+                band_plot(ax, xs, means, bands, "%s (%d)" % (name, len(members)))
+        if target is not None:
+            ax.axhline(target, color="black", linewidth=0.8, linestyle="--")
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("iteration")
+        ax.grid(alpha=0.3)
+    save(fig, axes, path, 7, 90)
+    return ("The critic against the returns its own training episodes realised: a sampled state's "
+            "predicted quantiles resolved at its episode's end (a fall ends the return, a time-out "
+            "bootstraps from the critic), over the last iterations' resolved states; dashed: what "
+            "a calibrated critic gives.")
+
+
 def row_band(row, key):
     """A table row's own 95% band for `key` (its standard error over evaluation episodes)."""
     se = row.get(key + "_se")

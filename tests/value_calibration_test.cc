@@ -29,15 +29,15 @@ TEST(ValueCalibration, AnExactCriticOfATwoPointReturnIsCalibrated) {
   EXPECT_NEAR(sums.below_q05 / sums.samples, 0.05, 1e-12);
   EXPECT_NEAR(sums.below_q01 / sums.samples, 0.01, 1e-12);
   // every fall is in the predicted 10% tail: half of them below its 5% quantile
-  EXPECT_NEAR(sums.fall_below_q05 / sums.fall_samples, 0.5, 1e-12);
-  EXPECT_NEAR(sums.fall_below_q01 / sums.fall_samples, 0.1, 1e-12);
+  EXPECT_NEAR(sums.terminal_below_q05 / sums.terminal_samples, 0.5, 1e-12);
+  EXPECT_NEAR(sums.terminal_below_q01 / sums.terminal_samples, 0.1, 1e-12);
   // a critic blind to the fall (all atoms at the mean 3.5) puts every fall below every quantile
   CalibrationSums blind(n);
   for (int k = 0; k < 1000; ++k) {
     blind.add(std::vector<float>(n, 3.5f), {k % 10 ? 5.0 : -10.0}, k % 10 == 0);
   }
   EXPECT_NEAR(blind.below_q05 / blind.samples, 0.1, 1e-12);
-  EXPECT_NEAR(blind.fall_below_q05 / blind.fall_samples, 1.0, 1e-12);
+  EXPECT_NEAR(blind.terminal_below_q05 / blind.terminal_samples, 1.0, 1e-12);
   // the observed share is 0.1 at every level: the error is the mean of |0.1 - tau|
   double expected = 0;
   for (int i = 0; i < n; ++i) expected += std::abs(0.1 - level(i, n)) / n;
@@ -98,7 +98,7 @@ TEST(ValueCalibration, FallsEndTheReturnAndTimeOutsBootstrapFromTheCritic) {
   fall.step(1.0f, 0, true, false);
   fall.tracker.end_iteration();
   EXPECT_EQ(stat(fall.tracker, "critic/resolved"), 3);  // env 1 never ended
-  EXPECT_EQ(stat(fall.tracker, "critic/fall_resolved"), 3);
+  EXPECT_EQ(stat(fall.tracker, "critic/terminal_resolved"), 3);
   EXPECT_NEAR(stat(fall.tracker, "critic/calibration_error"), 0, 1e-12);
   EXPECT_NEAR(stat(fall.tracker, "critic/below_q05"), 0.05, 1e-12);
 
@@ -108,9 +108,9 @@ TEST(ValueCalibration, FallsEndTheReturnAndTimeOutsBootstrapFromTheCritic) {
   timeout.step(1.0f + 4.0f, 0, true, true, 8.0f);
   timeout.tracker.end_iteration();
   EXPECT_EQ(stat(timeout.tracker, "critic/resolved"), 2);
-  EXPECT_EQ(stat(timeout.tracker, "critic/fall_resolved"), 0);
+  EXPECT_EQ(stat(timeout.tracker, "critic/terminal_resolved"), 0);
   EXPECT_NEAR(stat(timeout.tracker, "critic/calibration_error"), 0, 1e-12);
-  EXPECT_TRUE(std::isnan(stat(timeout.tracker, "critic/fall_below_q05")));
+  EXPECT_TRUE(std::isnan(stat(timeout.tracker, "critic/terminal_below_q05")));
   // a critic that ignored the bootstrap predicts too little: every return above every quantile
   Steps blind;
   blind.step(1.5f, 0, false, false);
@@ -138,6 +138,7 @@ TEST(ValueCalibration, TheWindowKeepsTheLastIterationsAndSurvivesAResume) {
   TrainingCalibration resumed(2, 4, 0.5, {1, 2});
   resumed.load(in);
   for (const auto& [name, value] : s.tracker.stats()) {
+    if (name == "critic/seconds") continue;  // the time of an iteration, not of the window
     if (std::isnan(value)) {
       EXPECT_TRUE(std::isnan(stat(resumed, name))) << name;
     } else {

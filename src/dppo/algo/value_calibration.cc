@@ -1,6 +1,7 @@
 #include "dppo/algo/value_calibration.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -32,7 +33,7 @@ double share_below(const std::vector<float>& sorted_quantiles, double g, double 
 }
 
 void CalibrationSums::add(const std::vector<float>& q, const std::vector<double>& atoms,
-                          bool fall) {
+                          bool terminal) {
   const int n = static_cast<int>(below.size());
   const double w = 1.0 / static_cast<double>(atoms.size());
   double q05 = 0, q01 = 0;
@@ -43,15 +44,15 @@ void CalibrationSums::add(const std::vector<float>& q, const std::vector<double>
     q01 += w * share(cdf, 0.01);
   }
   below_q05 += q05, below_q01 += q01, samples += 1;
-  if (fall) fall_below_q05 += q05, fall_below_q01 += q01, fall_samples += 1;
+  if (terminal) terminal_below_q05 += q05, terminal_below_q01 += q01, terminal_samples += 1;
 }
 
 void CalibrationSums::add(const CalibrationSums& o) {
   if (below.size() < o.below.size()) below.resize(o.below.size(), 0.0);
   for (size_t i = 0; i < o.below.size(); ++i) below[i] += o.below[i];
   below_q05 += o.below_q05, below_q01 += o.below_q01, samples += o.samples;
-  fall_below_q05 += o.fall_below_q05, fall_below_q01 += o.fall_below_q01;
-  fall_samples += o.fall_samples;
+  terminal_below_q05 += o.terminal_below_q05, terminal_below_q01 += o.terminal_below_q01;
+  terminal_samples += o.terminal_samples;
 }
 
 double CalibrationSums::error() const {
@@ -79,6 +80,7 @@ void TrainingCalibration::observe_step(const torch::Tensor& values, const torch:
                                        const torch::Tensor& timed_out,
                                        const torch::Tensor& at_timeout) {
   if (options_.every <= 0) return;
+  const auto start = std::chrono::steady_clock::now();
   const auto v = values.to(torch::kFloat).contiguous();
   const auto r = rewards.to(torch::kDouble).contiguous();
   const auto term = terminated.to(torch::kFloat).contiguous();
@@ -103,11 +105,12 @@ void TrainingCalibration::observe_step(const torch::Tensor& values, const torch:
       resolve(e, {z, z + tail.numel()}, false);
     }
   }
+  seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 // a time-out's tail is the critic's quantiles at the true last state, discounted by gamma^(steps
 // since the sampled state), as the state's discount stands after the last reward
-void TrainingCalibration::resolve(int64_t env, const std::vector<double>& tail, bool fall) {
+void TrainingCalibration::resolve(int64_t env, const std::vector<double>& tail, bool terminal) {
   std::vector<double> atoms;
   for (const auto& p : pending_[env]) {
     atoms.assign(1, p.g);
@@ -115,7 +118,7 @@ void TrainingCalibration::resolve(int64_t env, const std::vector<double>& tail, 
       atoms.resize(tail.size());
       for (size_t j = 0; j < tail.size(); ++j) atoms[j] = p.g + p.discount * tail[j];
     }
-    current_.add(p.quantiles, atoms, fall);
+    current_.add(p.quantiles, atoms, terminal);
   }
   pending_[env].clear();
 }
@@ -124,6 +127,7 @@ void TrainingCalibration::end_iteration() {
   if (options_.every <= 0) return;
   window_.push_back(std::move(current_));
   current_ = CalibrationSums(num_quantiles_);
+  last_seconds_ = seconds_, seconds_ = 0;
   while (static_cast<int>(window_.size()) > std::max(1, options_.window)) window_.pop_front();
 }
 
@@ -141,10 +145,11 @@ std::vector<std::pair<std::string, double>> TrainingCalibration::stats() const {
   return {{"critic/calibration_error", s.error()},
           {"critic/below_q05", ratio(s.below_q05, s.samples)},
           {"critic/below_q01", ratio(s.below_q01, s.samples)},
-          {"critic/fall_below_q05", ratio(s.fall_below_q05, s.fall_samples)},
-          {"critic/fall_below_q01", ratio(s.fall_below_q01, s.fall_samples)},
+          {"critic/terminal_below_q05", ratio(s.terminal_below_q05, s.terminal_samples)},
+          {"critic/terminal_below_q01", ratio(s.terminal_below_q01, s.terminal_samples)},
           {"critic/resolved", s.samples},
-          {"critic/fall_resolved", s.fall_samples}};
+          {"critic/terminal_resolved", s.terminal_samples},
+          {"critic/seconds", last_seconds_}};
 }
 
 void TrainingCalibration::save(torch::serialize::OutputArchive& archive) const {
@@ -155,8 +160,8 @@ void TrainingCalibration::save(torch::serialize::OutputArchive& archive) const {
     const auto& s = window_[k];
     auto* row = rows[k].data_ptr<double>();
     std::copy(s.below.begin(), s.below.end(), row);
-    const double scalars[6] = {s.below_q05,      s.below_q01,      s.samples,
-                               s.fall_below_q05, s.fall_below_q01, s.fall_samples};
+    const double scalars[6] = {s.below_q05,          s.below_q01,          s.samples,
+                               s.terminal_below_q05, s.terminal_below_q01, s.terminal_samples};
     std::copy(scalars, scalars + 6, row + n);
   }
   archive.write("calibration_window", rows);
@@ -178,7 +183,8 @@ void TrainingCalibration::load(torch::serialize::InputArchive& archive) {
     CalibrationSums s(num_quantiles_);
     std::copy(row, row + n, s.below.begin());
     s.below_q05 = row[n], s.below_q01 = row[n + 1], s.samples = row[n + 2];
-    s.fall_below_q05 = row[n + 3], s.fall_below_q01 = row[n + 4], s.fall_samples = row[n + 5];
+    s.terminal_below_q05 = row[n + 3], s.terminal_below_q01 = row[n + 4],
+    s.terminal_samples = row[n + 5];
     window_.push_back(std::move(s));
   }
 }

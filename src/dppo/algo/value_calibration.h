@@ -27,11 +27,12 @@
 namespace dppo {
 
 // Sums over resolved samples of P(u <= tau) at the critic's levels and at the two tail levels,
-// over all samples and over those whose episode ended in a fall.
+// over all samples and over those whose episode ended in a terminal state (the quadruped's only
+// one is a fall; risky_bridge's goal is one too).
 struct CalibrationSums {
   std::vector<double> below;  // [N] at tau_i = (i + 0.5) / N
   double below_q05 = 0, below_q01 = 0, samples = 0;
-  double fall_below_q05 = 0, fall_below_q01 = 0, fall_samples = 0;
+  double terminal_below_q05 = 0, terminal_below_q01 = 0, terminal_samples = 0;
 
   explicit CalibrationSums(int num_quantiles = 0) : below(num_quantiles, 0.0) {}
   // One prediction (sorted quantiles) against the realised returns `atoms` (one for a fall or a
@@ -63,8 +64,9 @@ class TrainingCalibration {
   // Closes an iteration: its resolved samples join the window (the oldest leave it).
   void end_iteration();
 
-  // critic/calibration_error, critic/below_q05, critic/below_q01, critic/fall_below_q05,
-  // critic/fall_below_q01, critic/resolved, critic/fall_resolved over the window.
+  // critic/calibration_error, critic/below_q05, critic/below_q01, critic/terminal_below_q05,
+  // critic/terminal_below_q01, critic/resolved, critic/terminal_resolved over the window, and
+  // critic/seconds: the time this measurement took in the iteration that just ended.
   std::vector<std::pair<std::string, double>> stats() const;
   CalibrationSums window_sums() const;
 
@@ -77,7 +79,7 @@ class TrainingCalibration {
     std::vector<float> quantiles;  // sorted
     double g = 0, discount = 1;    // the return so far and gamma^steps since the state
   };
-  void resolve(int64_t env, const std::vector<double>& tail, bool fall);
+  void resolve(int64_t env, const std::vector<double>& tail, bool terminal);
 
   int num_quantiles_;
   double gamma_;
@@ -86,6 +88,7 @@ class TrainingCalibration {
   std::vector<int64_t> age_;                   // [env] steps since the env's last sample
   CalibrationSums current_;
   std::deque<CalibrationSums> window_;
+  double seconds_ = 0, last_seconds_ = 0;  // spent observing, this iteration and the last
 };
 
 }  // namespace dppo
