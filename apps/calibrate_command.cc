@@ -43,12 +43,13 @@ void add_calibrate_command(CLI::App& app) {
   command->add_option("--betas", args->options.betas, "comma-separated betas (default: sweep)")
       ->delimiter(',');
   command->add_option("--episodes", args->options.episodes, "episodes per beta")
-      ->check(CLI::PositiveNumber)
+      ->check(in_range(1, 1e6))
       ->capture_default_str();
   command->add_option("--seed", args->options.seed, "seed of the episodes")->capture_default_str();
   command
       ->add_option("--snapshot-steps", args->options.snapshot_steps,
                    "steps of the first episode at which to keep the critic's distribution")
+      ->check(in_range(0, 1e6))
       ->delimiter(',');
   command->add_option("--out", args->out, "write rows and distributions as JSON to this file");
   add_extrapolation_flag(*command, args->options.allow_extrapolation);

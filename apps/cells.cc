@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "commands.h"
@@ -26,6 +27,21 @@ std::string duration_text(double seconds) {
 }
 
 }  // namespace
+
+CLI::Validator in_range(double low, double high, bool open_low) {
+  char name[96];
+  std::snprintf(name, sizeof name, "%s%g, %g]", open_low ? "(" : "[", low, high);
+  const std::string range = name;
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(text.c_str(), &end);
+        const bool number = end != text.c_str() && *end == '\0';
+        if (number && std::isfinite(x) && (open_low ? x > low : x >= low) && x <= high) return "";
+        return "expected a finite number in " + range + ", got '" + text + "'";
+      },
+      "in " + range);
+}
 
 CellProgress cell_progress(const std::shared_ptr<CellCount>& count) {
   CellProgress progress;

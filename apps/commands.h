@@ -51,6 +51,17 @@ void add_world_overrides(CLI::App& command, std::vector<std::string>& overrides)
 // only, 0 = every core); results do not depend on it.
 void add_threads_option(CLI::App& command, int& threads);
 
+// The range of a numeric option, checked as it is parsed: a finite number in [low, high] (or
+// (low, high] with open_low), else an error naming the range. NaN and inf are refused everywhere
+// (CLI11's PositiveNumber lets NaN through); every numeric option of the trial, view and
+// evaluation commands takes one, so that a new option gets it by construction.
+CLI::Validator in_range(double low, double high, bool open_low = false);
+// The most robots one cell of a trial command or a recording simulates: each holds a MuJoCo data
+// of about 0.6 MB, so 4096 robots are about 2.4 GB.
+constexpr int kMaxRobotsPerCell = 4096;
+// The longest trial a trial command runs, s of simulated time.
+constexpr double kMaxTrialSeconds = 600;
+
 // --allow-extrapolation: betas outside the range the policy was trained on are run, not refused.
 void add_extrapolation_flag(CLI::App& command, bool& allow);
 

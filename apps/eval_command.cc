@@ -53,7 +53,7 @@ void add_eval_command(CLI::App& app) {
                    "comma-separated betas (default: wang -1.5,-0.5,0,0.5,1.5; cvar 0.1,0.5,1)")
       ->delimiter(',');
   command->add_option("--episodes", args->episodes, "episodes per beta")
-      ->check(CLI::PositiveNumber)
+      ->check(in_range(1, 1e6))
       ->capture_default_str();
   command->add_option("--seed", args->seed, "seed of the evaluation episodes")
       ->capture_default_str();

@@ -39,10 +39,10 @@ void add_trial_options(CLI::App& command, Options& options, std::string& out) {
                   "comma-separated betas (default: the metric's, e.g. wang -1.5,-0.5,0,0.5,1.5)")
       ->delimiter(',');
   command.add_option("--trials", options.trials, "robots per cell")
-      ->check(CLI::PositiveNumber)
+      ->check(in_range(1, kMaxRobotsPerCell))
       ->capture_default_str();
-  command.add_option("--speed", options.speed, "m/s forward command")
-      ->check(CLI::PositiveNumber)
+  command.add_option("--speed", options.speed, "m/s forward command (training draws [-1, 1])")
+      ->check(in_range(0, 3, true))
       ->capture_default_str();
   command.add_option("--seed", options.seed, "seed of the start positions")->capture_default_str();
   add_threads_option(command, options.threads);
@@ -68,7 +68,7 @@ void add_step_up_command(CLI::App& app) {
       ->delimiter(',')
       ->capture_default_str();
   command->add_option("--duration", options->duration, "s per trial")
-      ->check(CLI::PositiveNumber)
+      ->check(in_range(0, kMaxTrialSeconds, true))
       ->capture_default_str();
   add_trial_options(*command, *options, *out);
   command->callback([source, options, out] {
@@ -115,12 +115,12 @@ void add_navigate_command(CLI::App& app) {
                       "a planner: fixed:BETA | segments | critic[:key=value,...] (repeatable; "
                       "default: fixed at the metric's sweep betas, segments and critic)");
   command->add_option("--trials", options->trials, "robots per route and planner")
-      ->check(CLI::PositiveNumber)
+      ->check(in_range(1, kMaxRobotsPerCell))
       ->capture_default_str();
   command
       ->add_option("--start-noise", options->start_noise,
                    "m of uniform noise on the start (x, y; a third of it in rad on the yaw)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(in_range(0, 2))
       ->capture_default_str();
   command->add_option("--seed", options->seed, "seed of the start positions")
       ->capture_default_str();

@@ -38,7 +38,7 @@ void add_view_options(CLI::App& command, ViewArgs& args) {
                   "the metric's neutral beta)")
       ->delimiter(',');
   command.add_option("--spacing", v.session.spacing, "m between robots")
-      ->check(CLI::PositiveNumber)
+      ->check(in_range(0.1, 100))
       ->capture_default_str();
   command.add_option("--width", v.width, "image width in pixels")
       ->check(CLI::Range(16, 7680))
@@ -92,6 +92,7 @@ void add_play_command(CLI::App& app) {
   command
       ->add_option("--quit-after", play->quit_after,
                    "close after this many simulated seconds (0: when the window closes)")
+      ->check(in_range(0, 86400))
       ->capture_default_str();
   command->add_option("--timeline", play->timeline,
                       "timeline TOML file of command and beta changes (as record's), applied as "
@@ -116,9 +117,11 @@ void add_record_command(CLI::App& app) {
   add_view_options(*command, *args);
   command->add_option("--timeline", record->timeline, "timeline TOML file")
       ->check(CLI::ExistingFile);
-  command->add_option("--duration", record->duration,
-                      "s to record without a timeline (robots at their betas under --command; "
-                      "with --route, default the route's time limit)");
+  command
+      ->add_option("--duration", record->duration,
+                   "s to record without a timeline (robots at their betas under --command; "
+                   "with --route, default the route's time limit)")
+      ->check(in_range(0, 3600, true));
   command->add_option("--out", record->out, "video file (.mp4) or directory ending in / for PNGs")
       ->required();
   command->add_option("--fps", record->fps, "frames per second")

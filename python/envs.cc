@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -59,6 +60,7 @@ class PyVectorEnv {
   std::string task() const { return config_.task; }
 
   py::array_t<float> reset(uint64_t seed) {
+    const auto lock = lock_env();
     {
       py::gil_scoped_release release;
       env_->reset(seed);
@@ -73,6 +75,7 @@ class PyVectorEnv {
     }
     const auto actions = py::array_t<float, py::array::c_style>::ensure(given);
     check_actions(actions);
+    const auto lock = lock_env();
     {
       py::gil_scoped_release release;
       env_->step({actions.data(), static_cast<size_t>(actions.size())});
@@ -115,13 +118,25 @@ class PyVectorEnv {
                                     std::to_string(valid.max) + "]");
       }
     }
+    const auto lock = lock_env();
     for (int i = 0; i < num_envs(); ++i) pool_->fix_beta(i, betas[i]);
   }
 
   BetaRange beta_range() const { return config_.risk.range(); }
-  void set_trained_steps(int64_t steps) { env_->set_trained_steps(steps); }
+  void set_trained_steps(int64_t steps) {
+    const auto lock = lock_env();
+    env_->set_trained_steps(steps);
+  }
 
  private:
+  // One env is used by one thread at a time: a second thread's reset or step waits for the
+  // first's to end (the envs' state is not made for two writers). The wait releases the GIL,
+  // which the first thread needs to hand its results back.
+  std::unique_lock<std::mutex> lock_env() {
+    py::gil_scoped_release release;
+    return std::unique_lock<std::mutex>(mutex_);
+  }
+
   void check_actions(const py::array_t<float, py::array::c_style>& a) const {
     const auto na = spec().num_actions;
     if (a.ndim() != 2 || a.shape(0) != num_envs() || a.shape(1) != na) {
@@ -159,6 +174,7 @@ class PyVectorEnv {
     return out;
   }
 
+  std::mutex mutex_;
   TrainConfig config_;
   std::unique_ptr<VecEnv> env_;
   EnvPool* pool_ = nullptr;

@@ -533,3 +533,55 @@ TEST(Cli, HelpExplainsEveryCommand) {
 }
 
 }  // namespace
+
+// Every numeric option of the trial, view and evaluation commands takes a finite number in its
+// documented range (in_range): NaN, inf, negative and huge values are refused with the range
+// before anything runs (NaN once crashed navigate and record; 1e8 trials took 22 GB; 1e9 s of
+// duration never ended).
+TEST(Cli, NumericOptionsRefuseNanInfinityAndValuesOutOfRange) {
+  const std::string policy = " --checkpoint " + dppo::testing::flat_checkpoint().string();
+  const std::string route = " --route " + std::string(DPPO_SOURCE_DIR) +
+                            "/configs/routes/course_around.toml";
+  const std::vector<std::string> calls = {
+      "stepup" + policy + " --speed nan",
+      "stepup" + policy + " --speed inf",
+      "stepup" + policy + " --duration nan",
+      "stepup" + policy + " --duration 1e9",
+      "stepup" + policy + " --trials 100000000",
+      "stepup" + policy + " --trials -3",
+      "course" + policy + " --speed nan",
+      "course" + policy + " --speed 1e9",
+      "navigate" + policy + route + " --start-noise nan",
+      "navigate" + policy + route + " --start-noise 1e9",
+      "record" + policy + " --spacing nan --out /tmp/dppo_never.mp4",
+      "calibrate" + policy + " --snapshot-steps -1",
+      "calibrate" + policy + " --episodes 0",
+      "eval" + policy + " --episodes nan",
+      "eval --run " + dppo::testing::flat_checkpoint().parent_path().string() + " --iteration -1",
+  };
+  for (const auto& call : calls) {
+    const auto r = run(call);
+    EXPECT_NE(r.exit_code, 0) << call << "\n" << r.output;
+    EXPECT_NE(r.output.find("expected a finite number in"), std::string::npos)
+        << call << "\n" << r.output;
+  }
+}
+
+// A stop ends a cell in progress at its next physics step, however long the cell: the cut cell
+// is no row (before, SIGTERM waited for the cell, 500 s of simulated time here).
+TEST(Cli, AStopEndsTheCellInProgress) {
+  const fs::path dir = dppo::testing::fresh_temp_dir("dppo_cli_stop_cell");
+  fs::create_directories(dir);
+  const std::string out = (dir / "t.json").string(), log = (dir / "log").string();
+  const std::string command = "timeout 120 " + std::string(DPPO_CLI) + " stepup --checkpoint " +
+                              dppo::testing::flat_checkpoint().string() +
+                              " --heights 0.1 --trials 4 --duration 500 --out " + out;
+  const auto r = dppo::testing::run_shell(
+      command + " > " + log + " 2>&1 & p=$!; for i in $(seq 600); do grep -q iteration " + log +
+      " && break; sleep 0.1; done; sleep 1; kill -TERM $p; wait $p; echo rc=$?");
+  EXPECT_NE(r.output.find("rc=130"), std::string::npos)  // 124: timeout's, the cell ran on
+      << r.output << dppo::testing::read_text(log);
+  ASSERT_TRUE(fs::exists(out + ".partial")) << dppo::testing::read_text(log);
+  EXPECT_EQ(dppo::testing::read_text(out + ".partial").find("\"step_height\""), std::string::npos);
+  fs::remove_all(dir);
+}

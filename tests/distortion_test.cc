@@ -123,5 +123,35 @@ TEST(Distortion, RowsSharingBetasGiveTheSameValuesOnBothPaths) {
   }
 }
 
+// The batched metrics check their arguments: a beta shorter than the batch was read out of
+// bounds (a crash from Python), n = 1e9 quantiles ran out of memory, a NaN or out-of-range beta
+// gave NaN or weights that do not sum to 1.
+TEST(DistortionTensor, RefusesBetasAndSizesThatDoNotFit) {
+  const auto q = torch::randn({1000, 8});
+  EXPECT_THROW(distorted_value(RiskMetric::kWang, q, torch::zeros({1})), std::invalid_argument);
+  EXPECT_THROW(distorted_value(RiskMetric::kWang, q, torch::zeros({1001})), std::invalid_argument);
+  EXPECT_THROW(distorted_value(RiskMetric::kWang, q, torch::zeros({1000, 1})),
+               std::invalid_argument);
+  EXPECT_THROW(distorted_value(RiskMetric::kWang, torch::randn({8}), torch::zeros({8})),
+               std::invalid_argument);
+  EXPECT_EQ(distorted_value(RiskMetric::kWang, q, torch::zeros({1000})).size(0), 1000);
+  const auto three = torch::zeros({3});
+  EXPECT_THROW(distortion_weights(RiskMetric::kWang, three, 1000000000), std::invalid_argument);
+  EXPECT_THROW(distortion_weights(RiskMetric::kWang, three, 0), std::invalid_argument);
+  EXPECT_THROW(distortion_weights(RiskMetric::kWang, torch::zeros({2, 2}), 4),
+               std::invalid_argument);
+  EXPECT_THROW(distortion_weights(RiskMetric::kWang, torch::full({2}, NAN), 4),
+               std::invalid_argument);
+  EXPECT_THROW(distortion_weights(RiskMetric::kCvar, torch::zeros({1}), 4), std::invalid_argument);
+  EXPECT_THROW(distortion_weights(RiskMetric::kCvar, torch::full({1}, 2.0), 4),
+               std::invalid_argument);
+  try {
+    distorted_value(RiskMetric::kCvar, torch::randn({2, 4}), torch::tensor({0.5, 5.0}));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("[1e-06, 1]"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace dppo

@@ -75,5 +75,25 @@ TEST(LocomotionPhysics, APyramidalBatchStepsWithoutDroppingContacts) {
   for (double o : overflow) EXPECT_EQ(o, 0);
 }
 
+// MuJoCo's fatal errors become exceptions with its text: its own handler printed "Press Enter to
+// exit ...", blocked on standard input and ignored SIGTERM (a failed allocation under a memory
+// limit, say).
+TEST(MujocoErrors, AreExceptionsNotAPromptOnStandardInput) {
+  route_mujoco_errors();
+  try {
+    mju_error_i("could not allocate %d bytes", 42);
+    FAIL();
+  } catch (const MujocoError& e) {
+    EXPECT_NE(std::string(e.what()).find("could not allocate 42 bytes"), std::string::npos)
+        << e.what();
+  }
+  // and MuJoCo keeps working after one
+  const MjModelPtr model = load_model_from_string(
+      "<mujoco><worldbody><body><freejoint/><geom size='0.1'/></body></worldbody></mujoco>", "one");
+  MjDataPtr data(mj_makeData(model.get()));
+  mj_step(model.get(), data.get());
+  EXPECT_LT(data->qpos[2], 0);
+}
+
 }  // namespace
 }  // namespace dppo

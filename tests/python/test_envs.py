@@ -140,3 +140,26 @@ def test_the_gil_is_released_while_the_envs_step():
     stepping.join()
     # with the GIL held for the ~0.5 s of C++ stepping this loop would barely run
     assert count > 100_000
+
+
+def test_one_env_stepped_from_two_threads_is_safe():
+    # two threads stepping one env crashed it (SIGSEGV, 3 of 3); now the second waits its turn
+    env = dppo.make_env("locomotion_rough", num_envs=8, threads=1)
+    env.reset(seed=1)
+    errors = []
+
+    def run():
+        try:
+            actions = np.zeros(env.action_space.shape, dtype=np.float32)
+            for _ in range(25):
+                obs = env.step(actions)[0]
+                assert np.isfinite(obs).all()
+        except Exception as e:  # noqa: BLE001 - reported below
+            errors.append(e)
+
+    threads = [threading.Thread(target=run) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors

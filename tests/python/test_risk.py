@@ -125,3 +125,16 @@ def test_200_quantiles_fit_a_bimodal_return_and_wang_weights_its_fall_mode(name)
     for beta, fall_weight in [(1.5, 0.835), (-1.5, 0.022)]:
         value = dppo.distorted_value(dppo.RiskMetric.wang, q, torch.tensor([beta])).item()
         assert 1 - value / 10 == pytest.approx(fall_weight, abs=0.04)
+
+
+def test_batched_metrics_refuse_betas_and_sizes_that_do_not_fit():
+    # a beta shorter than the batch was read out of bounds (SIGSEGV); 1e9 quantiles took 24 GB
+    q = torch.randn(1000, 8)
+    for beta in (torch.zeros(1), torch.zeros(1001), torch.zeros(1000, 1)):
+        with pytest.raises(ValueError, match="beta"):
+            dppo.distorted_value(dppo.RiskMetric.wang, q, beta)
+    with pytest.raises(ValueError, match="quantiles"):
+        dppo.distortion_weights(dppo.RiskMetric.wang, torch.zeros(3), 10**9)
+    for bad in (0.0, 2.0, float("nan")):
+        with pytest.raises(ValueError, match="beta"):
+            dppo.distortion_weights(dppo.RiskMetric.cvar, torch.tensor([bad]), 8)

@@ -10,6 +10,7 @@
 namespace dppo {
 
 MjModelPtr load_model_from_string(const std::string& xml, const std::string& name) {
+  route_mujoco_errors();
   auto vfs = std::make_unique<mjVFS>();  // large: keep it off the stack
   mj_defaultVFS(vfs.get());
   const std::string file = name + ".xml";
@@ -51,5 +52,15 @@ void on_mujoco_warning(const char* text) {
 }  // namespace
 
 void route_mujoco_warnings() { mju_user_warning = on_mujoco_warning; }
+
+namespace {
+// MuJoCo calls its error handler where it cannot go on and expects it not to return; the
+// exception unwinds through MuJoCo's frames (built with unwind tables) to dppo's caller
+[[noreturn]] void on_mujoco_error(const char* text) {
+  throw MujocoError(std::string("MuJoCo: ") + text);
+}
+}  // namespace
+
+void route_mujoco_errors() { mju_user_error = on_mujoco_error; }
 
 }  // namespace dppo

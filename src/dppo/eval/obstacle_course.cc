@@ -73,7 +73,8 @@ CourseRow run_route(const CourseOptions& options, const CourseRoute& route, doub
       .probes = {{"1.0 m before", edge - 1.0}, {"0.5 m before", edge - 0.5}, {"edge", edge}},
       .world_overrides = options.world_overrides,
       .stochastic = options.stochastic,
-      .threads = options.threads};
+      .threads = options.threads,
+      .stop = options.progress.stop};
   const auto records = run_trials(setup, [&](const RobotView& robot, TrialRecord& record) {
     judge_course_trial(route, robot, record);
   });
@@ -95,7 +96,9 @@ std::vector<CourseRow> course_experiment(const CourseOptions& options) {
   for (const CourseRoute* route : routes) {
     for (double beta : betas) {
       if (options.progress.stopped()) return rows;
-      rows.push_back(run_route(options, *route, beta));
+      CourseRow row = run_route(options, *route, beta);
+      if (options.progress.stopped()) return rows;  // a cell cut short is no row
+      rows.push_back(std::move(row));
       options.progress.done(static_cast<int>(rows.size()), total);
     }
   }

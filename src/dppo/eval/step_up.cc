@@ -28,7 +28,8 @@ StepUpRow run_height(const StepUpOptions& options, double height, double beta) {
                    .probes = {{"1.0 m before", 0.0}, {"0.5 m before", 0.5}, {"edge", 1.0}},
                    .world_overrides = options.world_overrides,
                    .stochastic = options.stochastic,
-                   .threads = options.threads};
+                   .threads = options.threads,
+                   .stop = options.progress.stop};
   const auto records = run_trials(setup, [&](const RobotView& robot, TrialRecord& record) {
     const mjModel* m = robot.model;
     const double edge_x = robot.scene_start.x + 1.0;
@@ -56,7 +57,9 @@ std::vector<StepUpRow> step_up_experiment(const StepUpOptions& options) {
   for (double height : options.heights) {
     for (double beta : betas) {
       if (options.progress.stopped()) return rows;
-      rows.push_back(run_height(options, height, beta));
+      StepUpRow row = run_height(options, height, beta);
+      if (options.progress.stopped()) return rows;  // a cell cut short is no row
+      rows.push_back(std::move(row));
       options.progress.done(static_cast<int>(rows.size()), total);
     }
   }

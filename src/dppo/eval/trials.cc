@@ -115,7 +115,7 @@ std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher&
   std::vector<double> spawn_x(robots);
   for (int r = 0; r < robots; ++r) spawn_x[r] = session.data(r)->qpos[0];
   std::vector<uint8_t> ended(robots, 0);  // fell at any time: the return ends there
-  while (session.time() < setup.duration) {
+  while (session.time() < setup.duration && !(setup.stop && setup.stop->load())) {
     session.step(state);
     for (int r = 0; r < robots; ++r) {
       TrialRecord& record = records[r];

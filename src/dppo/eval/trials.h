@@ -85,6 +85,9 @@ struct TrialSetup {
   std::vector<std::string> world_overrides;  // SessionOptions::world_overrides
   bool stochastic = false;                   // SessionOptions::stochastic
   int threads = 1;                           // SessionOptions::threads
+  // set: the trials stop at the next physics step (CellProgress::stop; the cell is then cut
+  // short and its caller keeps no row of it)
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // How far before an obstacle's edge trials read the critic (TrialSetup::approach_x): the front

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "dppo/util/parallel.h"
@@ -32,9 +35,32 @@ torch::Tensor distort_fractions(RiskMetric metric, const torch::Tensor& tau,
   return tau;
 }
 
+// beta: a scalar or one value per row, finite and in the metric's valid range
+void check_betas(RiskMetric metric, const torch::Tensor& beta) {
+  if (beta.dim() > 1) {
+    throw std::invalid_argument("beta: expected a scalar or a 1-D tensor, got " +
+                                std::to_string(beta.dim()) + " dimensions");
+  }
+  if (beta.numel() == 0 || metric == RiskMetric::kNeutral) return;
+  const auto b = beta.to(torch::kFloat64);
+  const BetaRange valid = valid_range(metric);
+  const double low = b.min().item<double>(), high = b.max().item<double>();
+  if (!torch::isfinite(b).all().item<bool>() || low < valid.min || high > valid.max) {
+    std::ostringstream m;
+    m << "beta: expected finite values in [" << valid.min << ", " << valid.max << "] ("
+      << sign_convention(metric) << "), got values in [" << low << ", " << high << "]";
+    throw std::invalid_argument(m.str());
+  }
+}
+
 }  // namespace
 
 torch::Tensor distortion_weights(RiskMetric metric, const torch::Tensor& beta, int n) {
+  if (n < 1 || n > kMaxQuantiles) {
+    throw std::invalid_argument("n: expected 1 to " + std::to_string(kMaxQuantiles) +
+                                " quantiles, got " + std::to_string(n));
+  }
+  check_betas(metric, beta);
   const auto b = beta.to(torch::kFloat64).reshape({-1, 1});
   const auto tau = torch::arange(n + 1, torch::kFloat64).div_(n).unsqueeze(0);
   const auto g = distort_fractions(metric, tau, b);
@@ -76,6 +102,14 @@ torch::Tensor sorted_weighted_sum(const torch::Tensor& quantiles, const torch::T
 
 torch::Tensor distorted_value(RiskMetric metric, const torch::Tensor& quantiles,
                               const torch::Tensor& beta) {
+  if (quantiles.dim() != 2 || quantiles.size(1) < 1) {
+    throw std::invalid_argument("quantiles: expected a 2-D tensor [B, N], N >= 1");
+  }
+  if (beta.numel() != quantiles.size(0) || beta.dim() > 1) {
+    throw std::invalid_argument("beta: expected one value per row of quantiles (" +
+                                std::to_string(quantiles.size(0)) + " in 1 dimension), got " +
+                                std::to_string(beta.numel()) + " in " + std::to_string(beta.dim()));
+  }
   if (metric == RiskMetric::kNeutral) return quantiles.mean(1);
   const int64_t n = quantiles.size(1);
   // an env keeps its beta over a rollout: the weights of each distinct beta are computed once
