@@ -7,7 +7,7 @@ import json
 import math
 
 # wall-clock and CPU-time measures, which no change of behaviour keeps
-TIMING = {"elapsed_s", "steps_per_s", "update_s", "collect_cores", "update_cores"}
+TIMING = {"elapsed_s", "steps_per_s", "update_s", "collect_cores", "update_cores", "critic/seconds"}
 
 
 def rows(run):

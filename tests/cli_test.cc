@@ -188,10 +188,16 @@ TEST(Cli, SameSeedOneThreadGivesTheSameRun) {
   ASSERT_EQ(run(args + a.string()).exit_code, 0);
   ASSERT_EQ(run(args + b.string()).exit_code, 0);
   const auto strip_time = [](std::string s) {
-    // metrics hold wall-clock fields; compare everything from "episodes" on
+    // metrics hold wall-clock fields; compare everything from "episodes" on but the time the
+    // critic's calibration took
     std::string out;
     std::istringstream in(s);
-    for (std::string line; std::getline(in, line);) out += line.substr(line.find("\"episodes\""));
+    for (std::string line; std::getline(in, line);) {
+      line = line.substr(line.find("\"episodes\""));
+      const auto at = line.find("\"critic/seconds\":");
+      if (at != std::string::npos) line.erase(at, line.find(',', at) + 1 - at);
+      out += line;
+    }
     return out;
   };
   EXPECT_EQ(strip_time(read(a / "metrics.jsonl")), strip_time(read(b / "metrics.jsonl")));
@@ -540,8 +546,8 @@ TEST(Cli, HelpExplainsEveryCommand) {
 // duration never ended).
 TEST(Cli, NumericOptionsRefuseNanInfinityAndValuesOutOfRange) {
   const std::string policy = " --checkpoint " + dppo::testing::flat_checkpoint().string();
-  const std::string route = " --route " + std::string(DPPO_SOURCE_DIR) +
-                            "/configs/routes/course_around.toml";
+  const std::string route =
+      " --route " + std::string(DPPO_SOURCE_DIR) + "/configs/routes/course_around.toml";
   const std::vector<std::string> calls = {
       "stepup" + policy + " --speed nan",
       "stepup" + policy + " --speed inf",
@@ -562,8 +568,8 @@ TEST(Cli, NumericOptionsRefuseNanInfinityAndValuesOutOfRange) {
   for (const auto& call : calls) {
     const auto r = run(call);
     EXPECT_NE(r.exit_code, 0) << call << "\n" << r.output;
-    EXPECT_NE(r.output.find("expected a finite number in"), std::string::npos)
-        << call << "\n" << r.output;
+    EXPECT_NE(r.output.find("expected a finite number in"), std::string::npos) << call << "\n"
+                                                                               << r.output;
   }
 }
 

@@ -433,7 +433,10 @@ TEST(RiskSweep, EvaluatesAtThePenaltiesTrainingReached) {
 
 TEST(RiskSweep, ReportsStandardErrorsOverTheEpisodes) {
   auto loaded = load_policy(flat_checkpoint());
-  // an untrained robot, pushed and randomised for 3 s: about half of them fall
+  // an untrained robot, pushed and randomised for 3 s: about half of the old model's fall (the
+  // URDF's robot on its damped actuator network stands through it)
+  loaded.config.locomotion.robot = "anymal_c_like";
+  loaded.config.locomotion.control.actuator = "pd";
   loaded.config.locomotion.episode_length = 3.0;
   loaded.config.locomotion.eval_randomize = true;
   const int n = 100;

@@ -154,10 +154,17 @@ TEST(Ppo, UpdateNeedsAFullRolloutAndReportsItsStats) {
   std::vector<std::string> names;
   for (const auto& [name, value] : stats) {
     names.push_back(name);
-    EXPECT_TRUE(std::isfinite(value)) << name;
+    // the calibration's shares are NaN until a sampled state's episode has ended
+    if (name.rfind("critic/", 0) != 0 || name.ends_with("resolved")) {
+      EXPECT_TRUE(std::isfinite(value)) << name;
+    }
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"surrogate_loss", "value_loss", "entropy", "kl",
-                                             "clip_fraction", "learning_rate", "action_std"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{
+                "surrogate_loss", "value_loss", "entropy", "kl", "clip_fraction", "learning_rate",
+                "action_std", "critic/calibration_error", "critic/below_q05", "critic/below_q01",
+                "critic/terminal_below_q05", "critic/terminal_below_q01", "critic/resolved",
+                "critic/terminal_resolved", "critic/seconds"}));
   // the next rollout starts over
   s.ppo->act(obs);
   s.ppo->process_env_step(step);
