@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -56,6 +57,31 @@ TEST(Calibration, AnOptimisticCriticIsOffByTheClosedForm) {
   }
   EXPECT_NEAR(counts.error(), expected_error, 0.005);
   EXPECT_GT(counts.error(), 0.2);
+}
+
+// A critic blind to beta predicts the mixture over the betas: returns N(-1, 1) at one beta and
+// N(+1, 1) at the other, the critic the mixture's quantiles at both. Read per beta it is off by
+// far; pooled over the two betas it is calibrated.
+TEST(Calibration, ABetaBlindCriticIsCalibratedPooledOverBeta) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const int n = 20, samples = 20000;
+  std::vector<double> mixture(200000);
+  for (size_t k = 0; k < mixture.size(); ++k) mixture[k] = unit(rng) + (k % 2 ? 1.0 : -1.0);
+  std::sort(mixture.begin(), mixture.end());
+  std::vector<float> q(n);
+  for (int i = 0; i < n; ++i) q[i] = static_cast<float>(mixture[(i + 0.5) / n * mixture.size()]);
+  std::vector<CalibrationResult> results;
+  for (const double mean : {-1.0, 1.0}) {
+    CalibrationResult r{mean, CalibrationCounts(n), {}};
+    for (int k = 0; k < samples; ++k) r.counts.add(q, unit(rng) + mean);
+    EXPECT_GT(r.counts.error(), 0.1) << mean;
+    results.push_back(r);
+  }
+  const CalibrationCounts pooled = pooled_counts(results);
+  EXPECT_EQ(pooled.samples(), 2 * samples);
+  EXPECT_LT(pooled.error(), 0.01);
+  EXPECT_NE(format_calibration(results).find("pooled"), std::string::npos);
 }
 
 TEST(Calibration, RunsARealPolicyAndReportsItsDistributions) {

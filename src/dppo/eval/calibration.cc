@@ -23,6 +23,14 @@ void CalibrationCounts::add(std::vector<float> quantiles, double realised_return
   ++samples_;
 }
 
+void CalibrationCounts::add(const CalibrationCounts& other) {
+  if (other.below_.size() != below_.size()) {
+    throw std::invalid_argument("calibration: counts of different quantile numbers");
+  }
+  for (size_t i = 0; i < below_.size(); ++i) below_[i] += other.below_[i];
+  samples_ += other.samples_;
+}
+
 std::vector<double> CalibrationCounts::levels() const {
   std::vector<double> tau(below_.size());
   for (size_t i = 0; i < tau.size(); ++i) tau[i] = (i + 0.5) / static_cast<double>(tau.size());
@@ -145,20 +153,36 @@ std::vector<CalibrationResult> calibrate(LoadedPolicy& loaded, const Calibration
   return results;
 }
 
+CalibrationCounts pooled_counts(const std::vector<CalibrationResult>& results) {
+  if (results.empty()) return CalibrationCounts(1);
+  CalibrationCounts pooled = results.front().counts;
+  for (size_t k = 1; k < results.size(); ++k) pooled.add(results[k].counts);
+  return pooled;
+}
+
+namespace {
+std::string calibration_line(const std::string& label, const CalibrationCounts& counts) {
+  const auto seen = counts.observed();
+  const auto at = [&](double tau) {
+    return seen[std::min(seen.size() - 1, static_cast<size_t>(tau * seen.size()))];
+  };
+  char line[160];
+  std::snprintf(line, sizeof line, "%7s %8lld %18.4f  %.3f / %.3f / %.3f\n", label.c_str(),
+                static_cast<long long>(counts.samples()), counts.error(), at(0.1), at(0.5),
+                at(0.9));
+  return line;
+}
+}  // namespace
+
 std::string format_calibration(const std::vector<CalibrationResult>& results) {
   std::ostringstream out;
   out << "   beta  samples  calibration error  observed at tau = 0.1 / 0.5 / 0.9\n";
   for (const auto& r : results) {
-    const auto seen = r.counts.observed();
-    const auto at = [&](double tau) {
-      return seen[std::min(seen.size() - 1, static_cast<size_t>(tau * seen.size()))];
-    };
-    char line[160];
-    std::snprintf(line, sizeof line, "%7.3f %8lld %18.4f  %.3f / %.3f / %.3f\n", r.beta,
-                  static_cast<long long>(r.counts.samples()), r.counts.error(), at(0.1), at(0.5),
-                  at(0.9));
-    out << line;
+    char beta[16];
+    std::snprintf(beta, sizeof beta, "%.3f", r.beta);
+    out << calibration_line(beta, r.counts);
   }
+  if (results.size() > 1) out << calibration_line("pooled", pooled_counts(results));
   return out.str();
 }
 
@@ -182,12 +206,24 @@ std::string calibration_json(const LoadedPolicy& loaded,
                                {"distorted", s.distorted}});
     }
   }
-  return json_text({{"task", loaded.config.task},
-                    {"algorithm", algorithm_name(loaded.config)},
-                    {"metric", to_string(loaded.config.risk.metric)},
-                    {"gamma", discount(loaded.config)},
-                    {"rows", rows},
-                    {"distributions", distributions}});
+  Json all = {{"task", loaded.config.task},
+              {"algorithm", algorithm_name(loaded.config)},
+              {"metric", to_string(loaded.config.risk.metric)},
+              {"gamma", discount(loaded.config)},
+              {"critic_sees_beta", loaded.config.policy.critic_sees_beta},
+              {"rows", rows},
+              {"distributions", distributions}};
+  if (results.size() > 1) {
+    const CalibrationCounts pooled = pooled_counts(results);
+    std::vector<double> betas;
+    for (const auto& r : results) betas.push_back(r.beta);
+    all["pooled"] = {{"betas", betas},
+                     {"tau", pooled.levels()},
+                     {"observed", pooled.observed()},
+                     {"samples", pooled.samples()},
+                     {"calibration_error", pooled.error()}};
+  }
+  return json_text(all);
 }
 
 }  // namespace dppo

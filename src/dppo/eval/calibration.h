@@ -19,6 +19,7 @@ class CalibrationCounts {
   explicit CalibrationCounts(int num_quantiles) : below_(num_quantiles, 0) {}
   // One state: its predicted quantiles (any order) and the return realised from it.
   void add(std::vector<float> quantiles, double realised_return);
+  void add(const CalibrationCounts& other);  // the states of both (the same N)
   int64_t samples() const { return samples_; }
   // The quantile levels tau_i = (i + 0.5) / N the critic is trained on, and the observed shares.
   std::vector<double> levels() const;
@@ -58,6 +59,12 @@ struct CalibrationOptions {
 // Throws std::runtime_error if the policy's critic is not distributional.
 std::vector<CalibrationResult> calibrate(LoadedPolicy& loaded, const CalibrationOptions& options);
 
+// The states of every beta together: what a critic blind to beta predicts is the mixture over the
+// betas it trained on, so its calibration is read pooled (with the betas spread over the trained
+// range); per beta it is read against a distribution it does not predict.
+CalibrationCounts pooled_counts(const std::vector<CalibrationResult>& results);
+
+// One row per beta, then (for more than one beta) the pooled row.
 std::string format_calibration(const std::vector<CalibrationResult>& results);
 std::string calibration_json(const LoadedPolicy& loaded,
                              const std::vector<CalibrationResult>& results);
