@@ -48,6 +48,7 @@ class PyVectorEnv {
     }
     for (const auto& o : overrides) apply_override(config_, o);
     validate(config_);
+    if (beta) check_beta(*beta, "beta");
     config_.env.num_threads = threads;
     TaskOptions options{.evaluation = evaluation, .beta = beta};
     env_ = make_task(config_, options, num_envs);
@@ -108,15 +109,8 @@ class PyVectorEnv {
       throw std::invalid_argument("betas: expected " + std::to_string(num_envs()) +
                                   " values, got " + std::to_string(betas.size()));
     }
-    const BetaRange valid = valid_range(config_.risk.metric);
     for (size_t i = 0; i < betas.size(); ++i) {
-      const auto& b = betas[i];
-      if (b && (!std::isfinite(*b) || *b < valid.min || *b > valid.max)) {
-        throw std::invalid_argument("betas[" + std::to_string(i) + "] = " + std::to_string(*b) +
-                                    ": outside " + to_string(config_.risk.metric) +
-                                    "'s valid range [" + std::to_string(valid.min) + ", " +
-                                    std::to_string(valid.max) + "]");
-      }
+      if (betas[i]) check_beta(*betas[i], "betas[" + std::to_string(i) + "]");
     }
     const auto lock = lock_env();
     for (int i = 0; i < num_envs(); ++i) pool_->fix_beta(i, betas[i]);
@@ -129,6 +123,16 @@ class PyVectorEnv {
   }
 
  private:
+  // a held beta: finite and in the metric's valid range
+  void check_beta(double b, const std::string& name) const {
+    const BetaRange valid = valid_range(config_.risk.metric);
+    if (!std::isfinite(b) || b < valid.min || b > valid.max) {
+      throw std::invalid_argument(
+          name + " = " + std::to_string(b) + ": outside " + to_string(config_.risk.metric) +
+          "'s valid range [" + std::to_string(valid.min) + ", " + std::to_string(valid.max) + "]");
+    }
+  }
+
   // One env is used by one thread at a time: a second thread's reset or step waits for the
   // first's to end (the envs' state is not made for two writers). The wait releases the GIL,
   // which the first thread needs to hand its results back.

@@ -6,7 +6,9 @@ of the one that ended. Finished episodes are reported as RecordEpisodeStatistics
 info["episode"] = {"r": returns, "l": lengths, <task metric>: values} with info["_episode"] the
 mask of envs whose episode ended at this step.
 """
+import math
 import numbers
+import re
 
 import numpy as np
 
@@ -30,11 +32,28 @@ class Box:
         return f"Box({self.low.flat[0]}, {self.high.flat[0]}, {self.shape}, {self.dtype})"
 
 
+_KEY = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*")
+_MAX_ENVS = 1 << 20  # env.num_envs's range in dppo config
+
+
+def _toml_key(key):
+    if not isinstance(key, str) or not _KEY.fullmatch(key):
+        raise ValueError(f"set: {key!r} is not a config key (dotted names, e.g. 'ppo.gamma')")
+    return key
+
+
 def _toml_value(value):
-    if isinstance(value, bool):
+    # numpy's scalars too: np.float32(0.99) stays 0.99, np.int64(3) stays 3
+    if isinstance(value, (bool, np.bool_)):
         return "true" if value else "false"
-    if isinstance(value, numbers.Number):
-        return repr(float(value)) if isinstance(value, float) else str(int(value))
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
+    if isinstance(value, numbers.Real):
+        # a numpy float as it prints (np.float32(0.99) is 0.99, not 0.9900000095)
+        number = float(str(value)) if isinstance(value, np.floating) else float(value)
+        if not math.isfinite(number):
+            raise ValueError(f"set: {value!r} is not a finite number")
+        return repr(number)
     if isinstance(value, str):
         return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
     if isinstance(value, (list, tuple)):
@@ -42,14 +61,26 @@ def _toml_value(value):
     raise TypeError(f"set: cannot write {type(value).__name__} {value!r} as a config value")
 
 
+def _count(name, value, low, high):
+    """An integer argument in [low, high]: a float or a bool is refused, not truncated."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name}: expected an integer, got {type(value).__name__} {value!r}")
+    if not low <= int(value) <= high:
+        raise ValueError(f"{name}: expected {low} to {high}, got {int(value)}")
+    return int(value)
+
+
 class VectorEnv:
     """num_envs copies of one dppo task, stepped together in C++ (the GIL released)."""
 
     def __init__(self, task, num_envs, config=None, set=None, threads=1, evaluation=False,
                  beta=None, seed=None):
-        overrides = [f"{k}={_toml_value(v)}" for k, v in (set or {}).items()]
-        self._env = _dppo._VectorEnv(task, int(num_envs), None if config is None else str(config),
-                                     overrides, int(threads), bool(evaluation), beta)
+        overrides = [f"{_toml_key(k)}={_toml_value(v)}" for k, v in (set or {}).items()]
+        num_envs = _count("num_envs", num_envs, 1, _MAX_ENVS)
+        threads = _count("threads", threads, 1, 256)
+        self._env = _dppo._VectorEnv(task, num_envs, None if config is None else str(config),
+                                     overrides, threads, bool(evaluation),
+                                     None if beta is None else float(beta))
         self.num_envs = self._env.num_envs
         self.task = task
         obs_bound, action_bound = self._env.obs_bound, self._env.action_bound
@@ -61,26 +92,40 @@ class VectorEnv:
         self.episode_metrics = list(self._env.episode_metrics)
         self.beta_column = self._env.beta_column if self._env.beta_column >= 0 else None
         self.metadata = {"autoreset_mode": "same_step"}
-        self._seed = 0 if seed is None else int(seed)
+        self._seed = 0 if seed is None else _count("seed", seed, 0, 2**64 - 1)
+        self._was_reset = False
 
     @property
     def config_toml(self):
         """The resolved config the envs run with, as TOML."""
-        return self._env.config_toml
+        return self._live.config_toml
 
     @property
     def beta_range(self):
         """The beta range the task samples from in training."""
         return self._env.beta_range
 
+    @property
+    def _live(self):
+        if self._env is None:
+            raise RuntimeError(f"{self.task}: the env is closed")
+        return self._env
+
     def reset(self, seed=None, options=None):
+        """Gymnasium's seeding: a seed starts the envs' episodes from it; without one, the next
+        episodes follow on from the last reset's (a new seed each time, not a replay)."""
         if seed is not None:
-            self._seed = int(seed)
-        obs = self._env.reset(self._seed)
+            self._seed = _count("seed", seed, 0, 2**64 - 1)
+        elif self._was_reset:
+            self._seed = (self._seed + 1) % 2**64
+        obs = self._live.reset(self._seed)
+        self._was_reset = True
         return obs, {}
 
     def step(self, actions):
-        obs, reward, terminated, truncated, final_obs, finished = self._env.step(actions)
+        if not self._was_reset:
+            raise RuntimeError(f"{self.task}: step() before reset()")
+        obs, reward, terminated, truncated, final_obs, finished = self._live.step(actions)
         terminated, truncated = terminated.astype(bool), truncated.astype(bool)
         done = terminated | truncated
         info = {}
@@ -101,7 +146,7 @@ class VectorEnv:
     @property
     def betas(self):
         """Each env's beta, as its observation holds it."""
-        return self._env.betas()
+        return self._live.betas()
 
     def set_betas(self, betas):
         """Holds each env's beta from the next step on: a number for all, one per env, or None
@@ -109,13 +154,13 @@ class VectorEnv:
         valid range."""
         if betas is None or isinstance(betas, numbers.Number):
             betas = [betas] * self.num_envs
-        self._env.fix_betas([None if b is None else float(b) for b in betas])
+        self._live.fix_betas([None if b is None else float(b) for b in betas])
 
     def set_trained_steps(self, steps_per_env):
         """Tells the envs how many steps each has trained for, so that schedules driven by
         training time (locomotion's penalty curriculum) stand where a run left them, as `dppo
         eval` sets them from a checkpoint: policy.total_steps // its config's env.num_envs."""
-        self._env.set_trained_steps(int(steps_per_env))
+        self._live.set_trained_steps(_count("steps_per_env", steps_per_env, 0, 2**62))
 
     def close(self):
         self._env = None

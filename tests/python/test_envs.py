@@ -2,6 +2,7 @@
 per-env beta, bad input, and the GIL released while the envs step."""
 import json
 import threading
+import tomllib
 
 import numpy as np
 import pytest
@@ -163,3 +164,28 @@ def test_one_env_stepped_from_two_threads_is_safe():
     for t in threads:
         t.join()
     assert not errors
+
+
+def test_arguments_are_checked_not_truncated():
+    # each of these was silently accepted: a truncated float, a second key injected, NaN in the
+    # observations, a limit bypassed, a replayed reset, a call after close
+    env = dppo.make_env("risky_bridge", num_envs=2, set={"ppo.gamma": np.float32(0.99)})
+    assert tomllib.loads(env.config_toml)["ppo"]["gamma"] == 0.99
+    bad = [({"num_envs": 3.7}, TypeError), ({"num_envs": 2_000_000}, ValueError),
+           ({"set": {"ppo.gamma\nppo.lambda": 1}}, ValueError), ({"beta": float("nan")}, ValueError),
+           ({"set": {"ppo.gamma": float("inf")}}, ValueError)]
+    for kwargs, error in bad:
+        with pytest.raises(error):
+            dppo.make_env("risky_bridge", **({"num_envs": 2} | kwargs))
+    with pytest.raises(RuntimeError, match="before reset"):
+        env.step(np.zeros(env.action_space.shape, np.float32))
+    first = env.reset(seed=1)[0]
+    assert not np.array_equal(first, env.reset()[0])  # new episodes, as Gymnasium's reset()
+    assert np.array_equal(first, env.reset(seed=1)[0])
+    with pytest.raises(TypeError):
+        env.reset(seed=1.9)
+    with pytest.raises(ValueError):
+        env.set_trained_steps(-5)
+    env.close()
+    with pytest.raises(RuntimeError, match="closed"):
+        env.reset(seed=1)
