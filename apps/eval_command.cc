@@ -16,7 +16,7 @@ struct EvalArgs {
   CheckpointOptions source;
   std::vector<double> betas;
   int episodes = 500;
-  uint64_t seed = 12345;
+  uint64_t seed = kEvaluationSeed;
   std::string out;
   int threads = 0;
   bool stochastic = false;
@@ -32,7 +32,8 @@ int run_eval(const EvalArgs& args) {
   for (double b : betas) {
     check_policy_beta(metric, loaded.config.risk.range(), b, args.allow_extrapolation);
   }
-  std::cout << policy_header(path.string(), loaded) << std::endl;
+  std::cout << policy_header(path.string(), loaded) << "\nevaluation seed " << args.seed
+            << std::endl;
   const auto count = std::make_shared<CellCount>();
   const auto rows =
       risk_sweep(loaded, betas, args.episodes, args.seed, args.stochastic, cell_progress(count));

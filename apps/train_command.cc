@@ -131,9 +131,10 @@ int run_train(const TrainArgs& args) {
             << (dir / "latest.pt").string() << "\n";
   if (args.eval_episodes > 0) {
     auto loaded = load_policy(dir / "latest.pt");
+    // dppo eval's protocol: the same table as `dppo eval --episodes N` of the checkpoint
     const auto rows =
-        risk_sweep(loaded, default_sweep_betas(config), args.eval_episodes, config.seed + 1000);
-    std::cout << format_table(rows);
+        risk_sweep(loaded, default_sweep_betas(config), args.eval_episodes, kEvaluationSeed);
+    std::cout << "evaluation seed " << kEvaluationSeed << "\n" << format_table(rows);
     write_file_atomically(dir / "risk_table.json", to_json(rows));
     std::cout << "table: " << (dir / "risk_table.json").string() << "\n";
   }
@@ -175,9 +176,12 @@ void add_train_command(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   command
-      ->add_option("--eval-episodes", args->eval_episodes,
-                   "after training, print the risk-sweep table over this many episodes "
-                   "per beta and write it to DIR/risk_table.json (0 = skip)")
+      ->add_option(
+          "--eval-episodes", args->eval_episodes,
+          "after training, print the risk-sweep table over this many episodes "
+          "per beta and write it to DIR/risk_table.json (0 = skip): dppo eval's protocol and "
+          "seed, the same table as `dppo eval --episodes N` of the checkpoint")
+      ->check(in_range(0, 1e6))
       ->capture_default_str();
   command->callback([args] { run_command([&] { return run_train(*args); }); });
 }

@@ -591,3 +591,21 @@ TEST(Cli, AStopEndsTheCellInProgress) {
   EXPECT_EQ(dppo::testing::read_text(out + ".partial").find("\"step_height\""), std::string::npos);
   fs::remove_all(dir);
 }
+
+// One evaluation protocol: the table `dppo train --eval-episodes` prints is the one `dppo eval`
+// prints for the same checkpoint (they used two seeds, so one checkpoint had two tables).
+TEST(Cli, TrainsEvaluationIsDppoEvals) {
+  const auto dir = fresh_dir("eval_protocol");
+  const auto trained =
+      run("train " + kTiny + "--set runner.iterations=2 --eval-episodes 40 --out " + dir.string());
+  ASSERT_EQ(trained.exit_code, 0) << trained.output;
+  const auto evaluated = run("eval --run " + dir.string() + " --episodes 40");
+  ASSERT_EQ(evaluated.exit_code, 0) << evaluated.output;
+  const auto table = [](const std::string& output) {  // from the seed line to the table's end
+    const auto at = output.find("evaluation seed");
+    EXPECT_NE(at, std::string::npos) << output;
+    const auto end = output.find("table: ", at);
+    return output.substr(at, end == std::string::npos ? std::string::npos : end - at);
+  };
+  EXPECT_EQ(table(trained.output), table(evaluated.output));
+}

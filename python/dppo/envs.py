@@ -123,6 +123,10 @@ class VectorEnv:
         return obs, {}
 
     def step(self, actions):
+        """actions: float32 [num_envs, num_actions], a numpy array (another memory order is copied
+        to C order) or a CPU torch tensor (read without a copy where contiguous)."""
+        if hasattr(actions, "detach") and hasattr(actions, "numpy"):  # a torch tensor
+            actions = actions.detach().cpu().numpy()
         if not self._was_reset:
             raise RuntimeError(f"{self.task}: step() before reset()")
         obs, reward, terminated, truncated, final_obs, finished = self._live.step(actions)

@@ -189,3 +189,17 @@ def test_arguments_are_checked_not_truncated():
     env.close()
     with pytest.raises(RuntimeError, match="closed"):
         env.reset(seed=1)
+
+
+def test_step_takes_torch_tensors_and_any_memory_order():
+    # rsl_rl hands step() torch tensors; a Fortran-ordered array is copied to C order
+    env = dppo.make_env("risky_bridge", num_envs=3)
+    twin = dppo.make_env("risky_bridge", num_envs=3)
+    env.reset(seed=4), twin.reset(seed=4)
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        a = rng.normal(0, 0.5, env.action_space.shape).astype(np.float32)
+        got = env.step(torch.from_numpy(a))
+        want = twin.step(np.asfortranarray(a))
+        for x, y in zip(got[:4], want[:4]):
+            assert np.array_equal(x, y)

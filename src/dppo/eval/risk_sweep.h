@@ -39,6 +39,10 @@ std::string algorithm_name(const TrainConfig& config);
 // -0.125, 0, 0.125, 0.25}).
 std::vector<double> default_sweep_betas(const TrainConfig& config);
 
+// The seed of the evaluation episodes of `dppo eval` and of `dppo train --eval-episodes`: one
+// protocol, so that a checkpoint gets one table.
+constexpr uint64_t kEvaluationSeed = 12345;
+
 // stochastic: actions drawn as in training instead of the mean (the paper's evaluation, and
 // the default, is deterministic). A cell per beta; a stop abandons the cell in progress (it may
 // be many episodes long) and returns the finished rows.
