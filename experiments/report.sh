@@ -19,6 +19,8 @@
 #                                 and the PPO baselines (experiment_b_n100/: the family at N = 100)
 #   results/report/critic_training/  the critic issue's training changes (experiments/critic_training.sh)
 #   results/report/navigation/    routes on the course with beta planners (docs/experiments/navigation.md)
+#   results/report/anymal_c/      the paper's robot (experiments/anymal_c.sh): its runs, the critic's
+#                                 calibration during their training, their tables
 #   experiments/report.sh         (REPORT_DIR=DIR: the reports into DIR instead, results/ untouched:
 #                                 how tests/report_reproducible.sh checks that no figure changes)
 set -euo pipefail
@@ -63,6 +65,8 @@ report "$root/critic_training" "dppo: the critic issue's training changes: tall 
   results/critic_training/sees_beta
 report "$root/navigation" "dppo: risk-aware navigation, beta planners on the obstacle course" \
   results/navigation
+report "$root/anymal_c" "dppo: the paper's robot (ANYbotics' URDF, legged_gym's ANYdrive network)" \
+  results/anymal_c/rough results/anymal_c/flat
 [ -n "${REPORT_DIR:-}" ] && exit 0  # the comparison tables live beside their runs
 for terrain in flat rough; do
   if [ -d "results/algorithm_comparison/$terrain" ]; then

@@ -579,13 +579,15 @@ TEST(Cli, AStopEndsTheCellInProgress) {
   const fs::path dir = dppo::testing::fresh_temp_dir("dppo_cli_stop_cell");
   fs::create_directories(dir);
   const std::string out = (dir / "t.json").string(), log = (dir / "log").string();
-  const std::string command = "timeout 120 " + std::string(DPPO_CLI) + " stepup --checkpoint " +
+  const std::string command = std::string(DPPO_CLI) + " stepup --checkpoint " +
                               dppo::testing::flat_checkpoint().string() +
                               " --heights 0.1 --trials 4 --duration 500 --out " + out;
+  // a watchdog kills the command after 120 s (exit 137): the cell would have run on
   const auto r = dppo::testing::run_shell(
-      command + " > " + log + " 2>&1 & p=$!; for i in $(seq 600); do grep -q iteration " + log +
-      " && break; sleep 0.1; done; sleep 1; kill -TERM $p; wait $p; echo rc=$?");
-  EXPECT_NE(r.output.find("rc=130"), std::string::npos)  // 124: timeout's, the cell ran on
+      command + " > " + log + " 2>&1 & p=$!; (sleep 120; kill -KILL $p) 2>/dev/null & w=$!; " +
+      "for i in $(seq 600); do grep -q iteration " + log +
+      " && break; sleep 0.1; done; sleep 1; kill -TERM $p; wait $p; echo rc=$?; kill $w");
+  EXPECT_NE(r.output.find("rc=130"), std::string::npos)
       << r.output << dppo::testing::read_text(log);
   ASSERT_TRUE(fs::exists(out + ".partial")) << dppo::testing::read_text(log);
   EXPECT_EQ(dppo::testing::read_text(out + ".partial").find("\"step_height\""), std::string::npos);
