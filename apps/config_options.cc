@@ -51,8 +51,9 @@ TrainConfig ConfigOptions::resolve(TrainConfig config) const {
 void CheckpointOptions::add_to(CLI::App& command) {
   command.add_option("--checkpoint", checkpoint, "checkpoint file (.pt)");
   command.add_option("--run", run, "run directory (uses DIR/latest.pt)");
-  command.add_option("--iteration", iteration,
-                     "with --run: DIR/checkpoint_N.pt, the numbered checkpoint of iteration N")
+  command
+      .add_option("--iteration", iteration,
+                  "with --run: DIR/checkpoint_N.pt, the numbered checkpoint of iteration N")
       ->check(in_range(0, 1e9));
 }
 

@@ -48,9 +48,9 @@ struct ControlConfig {
   // rad/s; > 0: a motor's torque-speed line, the driving torque falls linearly from torque_limit
   // at rest to 0 at this joint speed (legged_gym and the authors: none, 0)
   double velocity_limit = 0.0;
-  double action_scale = 0.5;     // rad per unit action, around the default pose
-  double sim_dt = 0.005;         // s
-  int decimation = 4;            // sim steps per policy step (50 Hz)
+  double action_scale = 0.5;  // rad per unit action, around the default pose
+  double sim_dt = 0.005;      // s
+  int decimation = 4;         // sim steps per policy step (50 Hz)
   // lstm: legged_gym's learned actuator (a 2-layer LSTM per joint, lstm_actuator.h) | pd |
   // network (a TorchScript MLP over a history of errors and velocities, actuator.h)
   std::string actuator = "lstm";
