@@ -128,20 +128,21 @@ Json outcomes(const std::vector<OutcomeTail>& tails) {
 }
 }  // namespace
 
-Json probe_json(const std::vector<ProbeCalibration>& probes) {
+Json probe_json(const std::vector<ProbeCalibration>& probes, bool with_levels) {
   Json all = Json::array();
   for (const auto& p : probes) {
-    all.push_back({{"name", p.name},
-                   {"trials", p.trials},
-                   {"calibration_error", p.error},
-                   {"levels", p.levels},
-                   {"observed", p.observed},
-                   {"mean_quantiles", p.mean_quantiles},
-                   {"mean_predicted", p.mean_predicted},
-                   {"mean_realised", p.mean_realised},
-                   {"realised_p05", p.realised_p05},
-                   {"realised_p95", p.realised_p95},
-                   {"by_outcome", outcomes(p.by_outcome)}});
+    Json probe = {{"name", p.name}, {"trials", p.trials}, {"calibration_error", p.error}};
+    if (with_levels) {
+      probe["levels"] = p.levels;
+      probe["observed"] = p.observed;
+      probe["mean_quantiles"] = p.mean_quantiles;
+    }
+    probe["mean_predicted"] = p.mean_predicted;
+    probe["mean_realised"] = p.mean_realised;
+    probe["realised_p05"] = p.realised_p05;
+    probe["realised_p95"] = p.realised_p95;
+    probe["by_outcome"] = outcomes(p.by_outcome);
+    all.push_back(probe);
   }
   return all;
 }

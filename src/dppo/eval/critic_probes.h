@@ -60,6 +60,8 @@ struct ProbeCalibration {
 };
 
 std::vector<ProbeCalibration> calibrate_probes(const std::vector<const ProbeTrace*>& traces);
-Json probe_json(const std::vector<ProbeCalibration>& probes);
+// with_levels = false: without the per-level arrays (levels, observed, mean_quantiles), the
+// summary a table repeats for every row of a pooled cell
+Json probe_json(const std::vector<ProbeCalibration>& probes, bool with_levels = true);
 
 }  // namespace dppo

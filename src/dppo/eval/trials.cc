@@ -186,7 +186,7 @@ void add_outcome_json(const TrialOutcomes& o, Json& row,
   row["fell"] = o.fell;
   row["mean_success_time_s"] = o.mean_success_time;
   if (!o.probes.empty()) row["critic_probes"] = probe_json(o.probes);
-  if (!pooled.empty()) row["critic_probes_pooled"] = probe_json(pooled);
+  if (!pooled.empty()) row["critic_probes_pooled"] = probe_json(pooled, false);
   const auto ends = [](const std::vector<TrialOutcomes::End>& list) {
     Json all = Json::array();
     for (const auto& e : list) {
