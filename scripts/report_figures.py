@@ -95,6 +95,14 @@ def group_curve(runs, key, x_key):
     return xs, [s[0] for s in stats], [s[1] for s in stats]
 
 
+def group_curves(ax, groups, key, x_key):
+    """One curve per group of runs, labelled with its run count."""
+    for name, members in sorted(groups.items()):
+        xs, means, bands = group_curve(members, key, x_key)
+        if xs:
+            band_plot(ax, xs, means, bands, "%s (%d)" % (name, len(members)))
+
+
 def training(runs, path, x_key="iteration"):
     groups = by_group(runs)
     keys = [(k, t) for k, t in TRAINING_PANELS
@@ -106,10 +114,7 @@ def training(runs, path, x_key="iteration"):
         return None
     fig, axes = grid(len(keys))
     for ax, (key, title) in zip(axes, keys):
-        for name, members in sorted(groups.items()):
-            xs, means, bands = group_curve(members, key, x_key)
-            if xs:
-                band_plot(ax, xs, means, bands, "%s (%d)" % (name, len(members)))
+        group_curves(ax, groups, key, x_key)
         ax.set_title(title)
         ax.set_xlabel("iteration" if x_key == "iteration" else "training time (min)")
         ax.grid(alpha=0.3)
@@ -150,10 +155,7 @@ def critic_in_training(runs, path):
         return None
     fig, axes = grid(len(panels))
     for ax, (key, title, target) in zip(axes, panels):
-        for name, members in sorted(by_group(runs).items()):
-            xs, means, bands = group_curve(members, key, "iteration")
-            if xs:
-                band_plot(ax, xs, means, bands, "%s (%d)" % (name, len(members)))
+        group_curves(ax, by_group(runs), key, "iteration")
         if target is not None:
             ax.axhline(target, color="black", linewidth=0.8, linestyle="--")
         ax.set_title(title, fontsize=9)

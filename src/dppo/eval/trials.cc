@@ -1,6 +1,7 @@
 #include "dppo/eval/trials.h"
 
 #include <cstdio>
+#include <map>
 #include <random>
 
 #include "dppo/eval/play_session.h"
@@ -80,15 +81,14 @@ TrialOutcomes tally(const std::vector<TrialRecord>& records) {
 
 std::vector<std::vector<ProbeCalibration>> pooled_probes(
     const std::vector<std::pair<std::string, const TrialOutcomes*>>& cells) {
-  std::vector<std::vector<ProbeCalibration>> pooled;
-  for (const auto& [key, outcomes] : cells) {
-    std::vector<const ProbeTrace*> traces;
-    for (const auto& [other, o] : cells) {
-      if (other != key) continue;
-      for (const auto& t : o->traces) traces.push_back(&t);
-    }
-    pooled.push_back(calibrate_probes(traces));
+  std::map<std::string, std::vector<const ProbeTrace*>> traces;  // by key
+  for (const auto& [key, o] : cells) {
+    for (const auto& t : o->traces) traces[key].push_back(&t);
   }
+  std::map<std::string, std::vector<ProbeCalibration>> by_key;  // each key's once
+  for (const auto& [key, list] : traces) by_key[key] = calibrate_probes(list);
+  std::vector<std::vector<ProbeCalibration>> pooled;
+  for (const auto& cell : cells) pooled.push_back(by_key[cell.first]);
   return pooled;
 }
 
