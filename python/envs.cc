@@ -208,6 +208,8 @@ void bind_envs(py::module_& m) {
       .def_property_readonly("action_bound",
                              [](const PyVectorEnv& e) { return e.spec().action_bound; })
       .def_property_readonly("obs_bound", [](const PyVectorEnv& e) { return e.spec().obs_bound; })
+      .def_property_readonly("max_episode_steps",
+                             [](const PyVectorEnv& e) { return e.spec().max_episode_steps; })
       .def_property_readonly("episode_metrics",
                              [](const PyVectorEnv& e) { return e.spec().episode_metrics; })
       .def_property_readonly("task", &PyVectorEnv::task)

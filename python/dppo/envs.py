@@ -154,8 +154,8 @@ class VectorEnv:
 
     def set_betas(self, betas):
         """Holds each env's beta from the next step on: a number for all, one per env, or None
-        (drawn again with each command, as in training). Refuses betas outside the metric's
-        valid range."""
+        (drawn again as the task draws it in training: the quadruped with each velocity command,
+        risky_bridge at each episode's start). Refuses betas outside the metric's valid range."""
         if betas is None or isinstance(betas, numbers.Number):
             betas = [betas] * self.num_envs
         self._live.fix_betas([None if b is None else float(b) for b in betas])

@@ -37,6 +37,7 @@ struct EnvSpec {
   // the task clips actions to [-action_bound, action_bound]; observations lie within +-obs_bound
   double action_bound = std::numeric_limits<double>::infinity();
   double obs_bound = std::numeric_limits<double>::infinity();
+  int max_episode_steps = 0;  // policy steps before a timeout (rsl_rl's max_episode_length)
 };
 
 // One finished episode.

@@ -54,6 +54,7 @@ EnvSpec locomotion_spec(const LocomotionWorld& world) {
   for (const auto& term : world.terms) spec.episode_metrics.push_back("reward/" + term.name);
   spec.report_columns = {{"lin_vel_error", "lin_vel_error"}};  // falls: early terminations
   spec.action_bound = spec.obs_bound = 100.0;                  // legged_gym's clips
+  spec.max_episode_steps = world.max_steps;
   return spec;
 }
 

@@ -10,12 +10,13 @@ namespace {
 double wrap(double angle) { return std::remainder(angle, 2.0 * std::numbers::pi); }
 }  // namespace
 
-EnvSpec PendulumEnv::spec() {
+EnvSpec PendulumEnv::spec(const PendulumConfig& config) {
   EnvSpec spec{.num_obs = 3,
                .num_actions = 1,
                .beta_column = -1,
                .episode_metrics = {"upright_share"},
                .report_columns = {{"upright_share", "upright"}}};
+  spec.max_episode_steps = config.max_steps;
   spec.action_bound = 1.0;  // the torque is clipped to [-1, 1] of its maximum
   return spec;
 }
@@ -55,7 +56,7 @@ void PendulumEnv::episode_metrics(double* out) const {
 std::unique_ptr<VecEnv> make_pendulum(const PendulumConfig& config, const TaskContext& context,
                                       const TaskOptions&, int num_envs) {
   return std::make_unique<EnvPool>(
-      PendulumEnv::spec(), [&] { return std::make_unique<PendulumEnv>(config); }, num_envs,
+      PendulumEnv::spec(config), [&] { return std::make_unique<PendulumEnv>(config); }, num_envs,
       context.num_threads);
 }
 

@@ -19,7 +19,7 @@ namespace dppo {
 
 class PendulumEnv final : public Env {
  public:
-  static EnvSpec spec();
+  static EnvSpec spec(const PendulumConfig& config);
   explicit PendulumEnv(const PendulumConfig& config) : config_(config) {}
 
   void reset(Rng& rng) override;

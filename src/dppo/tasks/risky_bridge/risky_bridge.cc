@@ -5,13 +5,14 @@
 
 namespace dppo {
 
-EnvSpec RiskyBridgeEnv::spec() {
+EnvSpec RiskyBridgeEnv::spec(const RiskyBridgeConfig& config) {
   EnvSpec spec{.num_obs = 3,
                .num_actions = 2,
                .beta_column = 2,
                .episode_metrics = {"took_bridge", "touched_edge", "fell", "reached_goal"},
                .fall_metric = "fell",
                .report_columns = {{"took_bridge", "bridge_rate"}, {"touched_edge", "edge_rate"}}};
+  spec.max_episode_steps = config.max_steps;
   spec.action_bound = 1.0;  // each component is clipped to [-1, 1] of the largest step
   return spec;
 }
@@ -117,7 +118,7 @@ std::unique_ptr<VecEnv> make_risky_bridge(const RiskyBridgeConfig& config,
                                           const TaskContext& context, const TaskOptions& options,
                                           int num_envs) {
   return std::make_unique<EnvPool>(
-      RiskyBridgeEnv::spec(),
+      RiskyBridgeEnv::spec(config),
       [&] { return std::make_unique<RiskyBridgeEnv>(config, context.beta_range, options); },
       num_envs, context.num_threads);
 }

@@ -22,7 +22,7 @@ namespace dppo {
 
 class RiskyBridgeEnv final : public Env {
  public:
-  static EnvSpec spec();
+  static EnvSpec spec(const RiskyBridgeConfig& config);
   RiskyBridgeEnv(const RiskyBridgeConfig& config, BetaRange beta_range, const TaskOptions& options);
 
   void reset(Rng& rng) override;
