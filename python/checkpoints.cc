@@ -65,6 +65,11 @@ class PyCheckpoint {
       throw std::invalid_argument("obs: expected shape (batch, " + std::to_string(n) + "), got " +
                                   c10::str(obs.sizes()));
     }
+    // the policy computes in float32: an observation past 1e15 would overflow its layers
+    if (obs.is_complex() ||
+        (obs.numel() > 0 && !(obs.to(torch::kFloat64).abs().max().item<double>() <= 1e15))) {
+      throw std::invalid_argument("obs: expected finite real values within +-1e15");
+    }
   }
 
   LoadedPolicy loaded_;

@@ -13,6 +13,7 @@ import re
 import numpy as np
 
 from . import _dppo
+from .errors import ArgumentError, ArgumentTypeError, StateError, typed
 
 
 class Box:
@@ -38,7 +39,7 @@ _MAX_ENVS = 1 << 20  # env.num_envs's range in dppo config
 
 def _toml_key(key):
     if not isinstance(key, str) or not _KEY.fullmatch(key):
-        raise ValueError(f"set: {key!r} is not a config key (dotted names, e.g. 'ppo.gamma')")
+        raise ArgumentError(f"set: {key!r} is not a config key (dotted names, e.g. 'ppo.gamma')")
     return key
 
 
@@ -52,22 +53,31 @@ def _toml_value(value):
         # a numpy float as it prints (np.float32(0.99) is 0.99, not 0.9900000095)
         number = float(str(value)) if isinstance(value, np.floating) else float(value)
         if not math.isfinite(number):
-            raise ValueError(f"set: {value!r} is not a finite number")
+            raise ArgumentError(f"set: {value!r} is not a finite number")
         return repr(number)
     if isinstance(value, str):
         return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    raise TypeError(f"set: cannot write {type(value).__name__} {value!r} as a config value")
+    raise ArgumentTypeError(f"set: cannot write {type(value).__name__} {value!r} as a config value")
 
 
 def _count(name, value, low, high):
     """An integer argument in [low, high]: a float or a bool is refused, not truncated."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
-        raise TypeError(f"{name}: expected an integer, got {type(value).__name__} {value!r}")
+        raise ArgumentTypeError(f"{name}: expected an integer, got {type(value).__name__} {value!r}")
     if not low <= int(value) <= high:
-        raise ValueError(f"{name}: expected {low} to {high}, got {int(value)}")
+        raise ArgumentError(f"{name}: expected {low} to {high}, got {int(value)}")
     return int(value)
+
+
+def _number(name, value):
+    """A real number argument (None passes through): a string or a complex is refused."""
+    if value is None:
+        return None
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise ArgumentTypeError(f"{name}: expected a number, got {type(value).__name__} {value!r}")
+    return float(value)
 
 
 class VectorEnv:
@@ -75,12 +85,18 @@ class VectorEnv:
 
     def __init__(self, task, num_envs, config=None, set=None, threads=1, evaluation=False,
                  beta=None, seed=None):
+        if set is not None and not isinstance(set, dict):
+            raise ArgumentTypeError(f"set: expected a dict of config keys, got {type(set).__name__}")
+        if config is not None and not isinstance(config, (str, bytes)) and not hasattr(config, "__fspath__"):
+            raise ArgumentTypeError(f"config: expected a path, got {type(config).__name__}")
+        if not isinstance(task, str):
+            raise ArgumentTypeError(f"task: expected a task name, got {type(task).__name__}")
         overrides = [f"{_toml_key(k)}={_toml_value(v)}" for k, v in (set or {}).items()]
         num_envs = _count("num_envs", num_envs, 1, _MAX_ENVS)
         threads = _count("threads", threads, 1, 256)
-        self._env = _dppo._VectorEnv(task, num_envs, None if config is None else str(config),
-                                     overrides, threads, bool(evaluation),
-                                     None if beta is None else float(beta))
+        self._env = typed(_dppo._VectorEnv)(task, num_envs,
+                                            None if config is None else str(config), overrides,
+                                            threads, bool(evaluation), _number("beta", beta))
         self.num_envs = self._env.num_envs
         self.task = task
         obs_bound, action_bound = self._env.obs_bound, self._env.action_bound
@@ -108,7 +124,7 @@ class VectorEnv:
     @property
     def _live(self):
         if self._env is None:
-            raise RuntimeError(f"{self.task}: the env is closed")
+            raise StateError(f"{self.task}: the env is closed")
         return self._env
 
     def reset(self, seed=None, options=None):
@@ -128,8 +144,8 @@ class VectorEnv:
         if hasattr(actions, "detach") and hasattr(actions, "numpy"):  # a torch tensor
             actions = actions.detach().cpu().numpy()
         if not self._was_reset:
-            raise RuntimeError(f"{self.task}: step() before reset()")
-        obs, reward, terminated, truncated, final_obs, finished = self._live.step(actions)
+            raise StateError(f"{self.task}: step() before reset()")
+        obs, reward, terminated, truncated, final_obs, finished = typed(self._live.step)(actions)
         terminated, truncated = terminated.astype(bool), truncated.astype(bool)
         done = terminated | truncated
         info = {}
@@ -156,9 +172,14 @@ class VectorEnv:
         """Holds each env's beta from the next step on: a number for all, one per env, or None
         (drawn again as the task draws it in training: the quadruped with each velocity command,
         risky_bridge at each episode's start). Refuses betas outside the metric's valid range."""
+        if hasattr(betas, "tolist") and hasattr(betas, "ndim"):  # numpy or torch: numbers
+            betas = betas.tolist()
         if betas is None or isinstance(betas, numbers.Number):
             betas = [betas] * self.num_envs
-        self._live.fix_betas([None if b is None else float(b) for b in betas])
+        if isinstance(betas, (str, bytes, dict)) or not hasattr(betas, "__iter__"):
+            raise ArgumentTypeError(f"betas: expected a number, a sequence or None, got "
+                                    f"{type(betas).__name__}")
+        self._live.fix_betas([_number(f"betas[{i}]", b) for i, b in enumerate(betas)])
 
     def set_trained_steps(self, steps_per_env):
         """Tells the envs how many steps each has trained for, so that schedules driven by

@@ -26,6 +26,7 @@ import tomllib
 import torch
 
 from .envs import make_env
+from .errors import ArgumentError, StateError
 
 OBSERVATION_FORMATS = ("tensor", "tensordict")
 
@@ -36,7 +37,7 @@ class VecEnv:
     def __init__(self, task, num_envs, config=None, set=None, threads=1, seed=0,
                  observations="tensor", evaluation=False, beta=None):
         if observations not in OBSERVATION_FORMATS:
-            raise ValueError(f"observations: expected one of {', '.join(OBSERVATION_FORMATS)}, "
+            raise ArgumentError(f"observations: expected one of {', '.join(OBSERVATION_FORMATS)}, "
                              f"got {observations!r}")
         if observations == "tensordict":
             try:
@@ -69,7 +70,7 @@ class VecEnv:
     def episode_length_buf(self, value):
         # rsl_rl's learn(init_at_random_ep_len=True) writes here; dppo's tasks keep their episode
         # clocks in C++ (locomotion staggers its commands and curriculum on its own)
-        raise RuntimeError("dppo.rsl_rl.VecEnv: episode lengths are the task's own; call "
+        raise StateError("dppo.rsl_rl.VecEnv: episode lengths are the task's own; call "
                            "runner.learn(..., init_at_random_ep_len=False)")
 
     def reset(self, seed=None):

@@ -9,20 +9,23 @@
 namespace dppo {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kMaxWangBeta = 100.0;
 }  // namespace
 
 const RiskMetricInfo& risk_metric_info(RiskMetric metric) {
   static const std::vector<RiskMetricInfo> table = {
+      // Wang's (and the neutral observation's) beta within +-100: beyond about +-40 Wang's
+      // weights are a single quantile's already, and a beta past float's range would be an
+      // infinite observation
       {RiskMetric::kNeutral,
        {0.0, 0.0},
-       {-kInf, kInf},
+       {-kMaxWangBeta, kMaxWangBeta},
        0.0,
        {0.0},
        "neutral: beta has no effect on the value"},
       {RiskMetric::kWang,
        {-1.5, 1.5},
-       {-kInf, kInf},
+       {-kMaxWangBeta, kMaxWangBeta},
        0.0,
        {-1.5, -0.5, 0.0, 0.5, 1.5},
        "wang: beta > 0 = risk-averse, beta < 0 = risk-seeking, 0 = neutral"},

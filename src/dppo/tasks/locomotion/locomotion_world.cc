@@ -4,6 +4,7 @@
 
 #include "dppo/tasks/locomotion/domain_randomization.h"
 #include "dppo/tasks/locomotion/locomotion_env.h"
+#include "dppo/util/memory.h"
 
 namespace dppo {
 
@@ -63,6 +64,11 @@ namespace {
 std::unique_ptr<VecEnv> make_locomotion(const LocomotionConfig& config, const TaskContext& context,
                                         const TaskOptions& options, int num_envs, bool rough) {
   auto world = make_locomotion_world(config, context, options, rough);
+  // what a robot keeps resident, measured (RSS of 2048 robots against 256 on rough terrain:
+  // 0.45 MiB each); its mjData reserves ~7 MB, most of which (contact and constraint space) is
+  // never touched, so the reservation would refuse batches that fit
+  constexpr int64_t kResidentBytesPerRobot = 512 << 10;
+  check_memory("num_envs (robots)", num_envs, kResidentBytesPerRobot);
   int slot = 0;
   return std::make_unique<EnvPool>(
       locomotion_spec(*world), [&] { return std::make_unique<LocomotionEnv>(world, slot++); },
