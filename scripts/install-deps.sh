@@ -17,6 +17,7 @@ packages=(
                                       # Python module exchanges tensors with it (same LibTorch)
   pybind11-dev python3-dev            # the Python module `dppo` (python/)
   python3-numpy python3-pytest        # its arrays and its tests
+  python3-hypothesis                  # the API fuzz (tests/python/test_fuzz.py)
   python3-matplotlib                  # dppo report and experiments/ draw figures
   libgtest-dev libbenchmark-dev       # tests and benchmarks
   libglfw3-dev libegl-dev libgl-dev   # dppo play (window) and dppo record (no display)
