@@ -41,11 +41,14 @@ void add_calibrate_command(CLI::App& app) {
   auto args = std::make_shared<CalibrateArgs>();
   args->source.add_to(*command);
   command->add_option("--betas", args->options.betas, "comma-separated betas (default: sweep)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(beta_value());
   command->add_option("--episodes", args->options.episodes, "episodes per beta")
       ->check(in_range(1, 1e6))
       ->capture_default_str();
-  command->add_option("--seed", args->options.seed, "seed of the episodes")->capture_default_str();
+  command->add_option("--seed", args->options.seed, "seed of the episodes")
+      ->check(seed_value())
+      ->capture_default_str();
   command
       ->add_option("--snapshot-steps", args->options.snapshot_steps,
                    "steps of the first episode at which to keep the critic's distribution")
@@ -56,7 +59,8 @@ void add_calibrate_command(CLI::App& app) {
   command->add_flag("--stochastic", args->options.stochastic,
                     "draw the actions as in training (the policy the critic was trained to "
                     "predict) instead of taking the mean (the default)");
-  command->add_option("--threads", args->threads, "threads for env stepping and LibTorch");
+  command->add_option("--threads", args->threads, "threads for env stepping and LibTorch")
+      ->check(in_range(0, kMaxThreads));
   command->add_option("--set", args->overrides, "override a key of the run's config")->take_all();
   command->callback([args] { run_command([&] { return run_calibrate(*args); }); });
 }

@@ -2,6 +2,7 @@
 // navigate): a progress line on a terminal and the finished rows kept on a stop.
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -42,6 +43,21 @@ CLI::Validator in_range(double low, double high, bool open_low) {
       },
       "in " + range);
 }
+
+CLI::Validator seed_value() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.size() <= 20 &&
+                            text.find_first_not_of("0123456789") == std::string::npos;
+        errno = 0;
+        if (digits) std::strtoull(text.c_str(), nullptr, 10);
+        if (digits && errno != ERANGE) return "";
+        return "expected an integer in [0, 18446744073709551615], got '" + text + "'";
+      },
+      "in [0, 2^64)");
+}
+
+CLI::Validator beta_value() { return in_range(-100, 100); }
 
 CellProgress cell_progress(const std::shared_ptr<CellCount>& count) {
   CellProgress progress;

@@ -56,6 +56,14 @@ void add_threads_option(CLI::App& command, int& threads);
 // (CLI11's PositiveNumber lets NaN through); every numeric option of the trial, view and
 // evaluation commands takes one, so that a new option gets it by construction.
 CLI::Validator in_range(double low, double high, bool open_low = false);
+// A seed: an unsigned 64-bit integer in decimal (CLI11 would wrap "-1" and saturate past 2^64).
+CLI::Validator seed_value();
+// A beta as an option takes it: within +-100 (every metric's valid range lies inside; the metric's
+// own range is checked once the policy is loaded).
+CLI::Validator beta_value();
+// --threads of every command: 0 (every core, or the config's) to kMaxThreads.
+constexpr int kMaxThreads = 1024;
+
 // The most robots one cell of a trial command or a recording simulates: each holds a MuJoCo data
 // of about 0.6 MB, so 4096 robots are about 2.4 GB.
 constexpr int kMaxRobotsPerCell = 4096;

@@ -27,9 +27,11 @@ void ConfigOptions::add_to(CLI::App& command) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   command.add_option("--set", overrides, "override one key, e.g. --set ppo.learning_rate=3e-4")
       ->take_all();
-  command.add_option("--threads", threads,
-                     "threads for env stepping and LibTorch (sets env.num_threads and "
-                     "runner.torch_threads)");
+  command
+      .add_option("--threads", threads,
+                  "threads for env stepping and LibTorch (sets env.num_threads and "
+                  "runner.torch_threads)")
+      ->check(in_range(0, kMaxThreads));
 }
 
 TrainConfig ConfigOptions::resolve(const std::string& base_file) const {
@@ -120,7 +122,7 @@ void add_threads_option(CLI::App& command, int& threads) {
       .add_option("--threads", threads,
                   "threads stepping the robots (1: one, 0: every core); the results do not depend "
                   "on it")
-      ->check(CLI::NonNegativeNumber)
+      ->check(in_range(0, kMaxThreads))
       ->capture_default_str();
 }
 

@@ -52,14 +52,17 @@ void add_eval_command(CLI::App& app) {
   command
       ->add_option("--betas", args->betas,
                    "comma-separated betas (default: wang -1.5,-0.5,0,0.5,1.5; cvar 0.1,0.5,1)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(beta_value());
   command->add_option("--episodes", args->episodes, "episodes per beta")
       ->check(in_range(1, 1e6))
       ->capture_default_str();
   command->add_option("--seed", args->seed, "seed of the evaluation episodes")
+      ->check(seed_value())
       ->capture_default_str();
   command->add_option("--out", args->out, "also write the table as JSON to this file");
-  command->add_option("--threads", args->threads, "threads for env stepping and LibTorch");
+  command->add_option("--threads", args->threads, "threads for env stepping and LibTorch")
+      ->check(in_range(0, kMaxThreads));
   command->add_flag("--stochastic", args->stochastic,
                     "draw the actions as in training instead of taking the mean (the default, "
                     "and the paper's evaluation)");

@@ -24,7 +24,7 @@ bool rewrite_command(const CLI::App& app, std::vector<std::string>& args) {
   if (args[1] == "help") {
     args.erase(args.begin() + 1);
     args.insert(args.begin() + std::min<size_t>(args.size(), 2), "--help");
-    return true;
+    return rewrite_command(app, args);  // `dppo help trian` names the unknown command too
   }
   if (std::find(names.begin(), names.end(), args[1]) != names.end()) return true;
   const auto closest = std::min_element(names.begin(), names.end(), [&](auto& x, auto& y) {

@@ -67,7 +67,9 @@ void add_export_scene_command(CLI::App& app) {
   command->add_option("--config", args->config_file,
                       "TOML config whose locomotion terrain and control settings are used");
   command->add_option("--set", args->overrides, "override one key of the config")->take_all();
-  command->add_option("--seed", args->seed, "seed of random terrain")->capture_default_str();
+  command->add_option("--seed", args->seed, "seed of random terrain")
+      ->check(seed_value())
+      ->capture_default_str();
   command->add_option("--out", args->out, "the XML file (its height field beside it)")->required();
   command->callback([args] { run_command([&] { return run_export_scene(*args); }); });
 }

@@ -173,7 +173,7 @@ void add_train_command(CLI::App& app) {
       ->add_option("--timeout", args->timeout_s,
                    "seconds a rank waits for the others in a collective before it names the "
                    "lost rank and exits")
-      ->check(CLI::PositiveNumber)
+      ->check(in_range(0, 86400, true))
       ->capture_default_str();
   command
       ->add_option(

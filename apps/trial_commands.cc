@@ -37,14 +37,17 @@ void add_trial_options(CLI::App& command, Options& options, std::string& out) {
   command
       .add_option("--betas", options.betas,
                   "comma-separated betas (default: the metric's, e.g. wang -1.5,-0.5,0,0.5,1.5)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(beta_value());
   command.add_option("--trials", options.trials, "robots per cell")
       ->check(in_range(1, kMaxRobotsPerCell))
       ->capture_default_str();
   command.add_option("--speed", options.speed, "m/s forward command (training draws [-1, 1])")
       ->check(in_range(0, 3, true))
       ->capture_default_str();
-  command.add_option("--seed", options.seed, "seed of the start positions")->capture_default_str();
+  command.add_option("--seed", options.seed, "seed of the start positions")
+      ->check(seed_value())
+      ->capture_default_str();
   add_threads_option(command, options.threads);
   command.add_option("--out", out, "also write the table as JSON to this file");
   command.add_flag("--stochastic", options.stochastic,
@@ -66,6 +69,7 @@ void add_step_up_command(CLI::App& app) {
   source->add_to(*command);
   command->add_option("--heights", options->heights, "comma-separated step heights in m")
       ->delimiter(',')
+      ->check(in_range(0, 1.5, true))
       ->capture_default_str();
   command->add_option("--duration", options->duration, "s per trial")
       ->check(in_range(0, kMaxTrialSeconds, true))
@@ -123,6 +127,7 @@ void add_navigate_command(CLI::App& app) {
       ->check(in_range(0, 2))
       ->capture_default_str();
   command->add_option("--seed", options->seed, "seed of the start positions")
+      ->check(seed_value())
       ->capture_default_str();
   add_threads_option(*command, options->threads);
   command->add_option("--out", *out, "also write the table as JSON to this file");

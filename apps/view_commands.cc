@@ -36,7 +36,8 @@ void add_view_options(CLI::App& command, ViewArgs& args) {
       .add_option("--betas", v.betas,
                   "comma-separated betas, one robot each, side by side (default: one robot at "
                   "the metric's neutral beta)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(beta_value());
   command.add_option("--spacing", v.session.spacing, "m between robots")
       ->check(in_range(0.1, 100))
       ->capture_default_str();
@@ -51,7 +52,8 @@ void add_view_options(CLI::App& command, ViewArgs& args) {
                   "the starting command vx,vy,yaw_rate in m/s, m/s, rad/s (keys change it in "
                   "play; default 0,0,0: standing)")
       ->delimiter(',')
-      ->expected(3);
+      ->expected(3)
+      ->check(in_range(-10, 10));
   command.add_flag("--no-overlay", args.no_overlay, "hide the text and value-distribution overlay");
   command
       .add_option("--route", v.route,
@@ -62,6 +64,7 @@ void add_view_options(CLI::App& command, ViewArgs& args) {
                      "with --route, a planner per robot: fixed:BETA | segments | "
                      "critic[:key=value,...] (repeatable; default critic)");
   command.add_option("--seed", v.session.seed, "seed of the scene's random terrain")
+      ->check(seed_value())
       ->capture_default_str();
   add_threads_option(command, v.session.threads);
   add_world_overrides(command, v.session.world_overrides);

@@ -66,8 +66,10 @@ void loss_args(const torch::Tensor& pred, const torch::Tensor& target) {
   tensor_arg("pred", pred, 2), tensor_arg("target", target, 2);
   if (pred.size(0) != target.size(0) || pred.size(0) < 1 || pred.size(1) < 1 ||
       target.size(1) < 1) {
-    throw std::invalid_argument("pred [B, N] and target [B, M]: expected the same B and B, N, M >= 1, "
-                                "got " + shape_of(pred) + " and " + shape_of(target));
+    throw std::invalid_argument(
+        "pred [B, N] and target [B, M]: expected the same B and B, N, M >= 1, "
+        "got " +
+        shape_of(pred) + " and " + shape_of(target));
   }
 }
 

@@ -39,6 +39,10 @@ inline std::filesystem::path fresh_temp_dir(const std::string& name) {
   return dir;
 }
 
+inline void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
+
 inline std::string read_text(const std::filesystem::path& path) {
   std::ifstream file(path);
   std::stringstream text;

@@ -364,12 +364,14 @@ TEST(Cli, BetasOutsideThePoliciesRangeAreRefused) {
   auto r = run("train " + kTiny + "--set runner.iterations=1 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string eval = "eval --run " + dir.string() + " --episodes 4 ";
+  // as they are parsed: none is a beta of any metric
   for (const char* beta : {"nan", "inf", "-inf", "1e308"}) {
     r = run(eval + "--betas=" + beta);
-    EXPECT_EQ(r.exit_code, 1) << beta;
+    EXPECT_NE(r.exit_code, 0) << beta;
+    EXPECT_NE(r.output.find("--betas: expected a finite number in [-100, 100]"), std::string::npos)
+        << r.output;
     EXPECT_EQ(r.output.find("mean_return"), std::string::npos) << r.output;  // no table
   }
-  EXPECT_NE(run(eval + "--betas=nan").output.find("not a finite number"), std::string::npos);
   r = run(eval + "--betas=3");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("beta 3: outside the range the policy was trained on [-1.5, 1.5]"),
@@ -379,18 +381,20 @@ TEST(Cli, BetasOutsideThePoliciesRangeAreRefused) {
   r = run(eval + "--betas=3 --allow-extrapolation");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   r = run("calibrate --run " + dir.string() + " --episodes 4 --betas=nan");
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("not a finite number"), std::string::npos) << r.output;
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--betas: expected a finite number"), std::string::npos) << r.output;
   r = run("stepup --checkpoint " + dppo::testing::flat_checkpoint().string() + " --betas=nan");
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("not a finite number"), std::string::npos) << r.output;
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--betas: expected a finite number"), std::string::npos) << r.output;
 }
 
 TEST(Cli, TrialCommandsCheckTheirInputsBeforeSimulating) {
   const std::string flat = " --checkpoint " + dppo::testing::flat_checkpoint().string();
   auto r = run("stepup" + flat + " --heights=-0.1");
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("step height -0.1"), std::string::npos) << r.output;
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--heights: expected a finite number in (0, 1.5], got '-0.1'"),
+            std::string::npos)
+      << r.output;
   r = run("navigate" + flat + " --route /nonexistent/route.toml");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("/nonexistent/route.toml"), std::string::npos) << r.output;
@@ -574,24 +578,58 @@ TEST(Cli, NumericOptionsRefuseNanInfinityAndValuesOutOfRange) {
 }
 
 // A stop ends a cell in progress at its next physics step, however long the cell: the cut cell
-// is no row (before, SIGTERM waited for the cell, 500 s of simulated time here).
+// is no row (before, SIGTERM waited for the cell: 500 s of simulated time of the step-up here,
+// a 900 m route of navigate).
 TEST(Cli, AStopEndsTheCellInProgress) {
   const fs::path dir = dppo::testing::fresh_temp_dir("dppo_cli_stop_cell");
   fs::create_directories(dir);
-  const std::string out = (dir / "t.json").string(), log = (dir / "log").string();
-  const std::string command = std::string(DPPO_CLI) + " stepup --checkpoint " +
-                              dppo::testing::flat_checkpoint().string() +
-                              " --heights 0.1 --trials 4 --duration 500 --out " + out;
-  // a watchdog kills the command after 120 s (exit 137): the cell would have run on
-  const auto r = dppo::testing::run_shell(
-      command + " > " + log + " 2>&1 & p=$!; (sleep 120; kill -KILL $p) 2>/dev/null & w=$!; " +
-      "for i in $(seq 600); do grep -q iteration " + log +
-      " && break; sleep 0.1; done; sleep 1; kill -TERM $p; wait $p; echo rc=$?; kill $w");
-  EXPECT_NE(r.output.find("rc=130"), std::string::npos)
-      << r.output << dppo::testing::read_text(log);
-  ASSERT_TRUE(fs::exists(out + ".partial")) << dppo::testing::read_text(log);
-  EXPECT_EQ(dppo::testing::read_text(out + ".partial").find("\"step_height\""), std::string::npos);
+  const std::string route = (dir / "far.toml").string();
+  dppo::testing::write_text(route,
+                            "scene = \"flat\"\ntime_limit = 3600\n[[segment]]\nto = [900, 0]\n");
+  const std::string policy = " --checkpoint " + dppo::testing::flat_checkpoint().string();
+  const std::vector<std::pair<std::string, std::string>> commands = {
+      {"stepup" + policy + " --heights 0.1 --trials 4 --duration 500", "\"step_height\""},
+      {"navigate" + policy + " --route " + route + " --trials 2 --planner fixed:0", "\"route\""}};
+  for (const auto& [command, row_key] : commands) {
+    const std::string out = (dir / "t.json").string(), log = (dir / "log").string();
+    // a watchdog kills the command after 120 s (exit 137): the cell would have run on
+    const auto r = dppo::testing::run_shell(
+        std::string(DPPO_CLI) + " " + command + " --out " + out + " > " + log +
+        " 2>&1 & p=$!; (sleep 120; kill -KILL $p) 2>/dev/null & w=$!; " +
+        "for i in $(seq 600); do grep -q iteration " + log +
+        " && break; sleep 0.1; done; sleep 1; kill -TERM $p; wait $p; echo rc=$?; kill $w");
+    EXPECT_NE(r.output.find("rc=130"), std::string::npos)
+        << command << "\n"
+        << r.output << dppo::testing::read_text(log);
+    ASSERT_TRUE(fs::exists(out + ".partial")) << command << "\n" << dppo::testing::read_text(log);
+    EXPECT_EQ(dppo::testing::read_text(out + ".partial").find(row_key), std::string::npos);
+    fs::remove(out + ".partial");
+  }
   fs::remove_all(dir);
+}
+
+// Inputs that once passed silently: a help for a misspelt command, a step scene without its
+// height (it used 0.27 m), a route whose end lies within the follower's reach of its start
+// ("reached" in 0.00 s).
+TEST(Cli, MisspeltHelpEmptySceneValuesAndRoutesEndingAtTheStartAreRefused) {
+  auto r = run("help trian");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("did you mean 'train'?"), std::string::npos) << r.output;
+  const auto dir = fresh_dir("silent_inputs");
+  fs::create_directories(dir);
+  r = run("export-scene --scene step: --out " + (dir / "s.xml").string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("scene 'step:': expected a value after ':'"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "s.xml"));
+  const std::string route = (dir / "near.toml").string();
+  dppo::testing::write_text(route, "scene = \"flat\"\n[[segment]]\nto = [0.2, 0.1]\n");
+  r = run("navigate --checkpoint " + dppo::testing::flat_checkpoint().string() + " --route " +
+          route);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("key 'segment[1].to': the last waypoint lies within 0.4 m"),
+            std::string::npos)
+      << r.output;
 }
 
 // One evaluation protocol: the table `dppo train --eval-episodes` prints is the one `dppo eval`

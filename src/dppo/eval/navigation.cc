@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include "dppo/eval/route_driver.h"
@@ -69,8 +70,9 @@ NavigationRow summarise(const PreparedRoute& p, const std::string& planner,
   return row;
 }
 
-NavigationRow run_cell(const NavigationOptions& options, const PreparedRoute& p,
-                       const PlannerSpec& spec) {
+// One route under one planner; nullopt when a stop request cut it (no row of partial trials).
+std::optional<NavigationRow> run_cell(const NavigationOptions& options, const PreparedRoute& p,
+                                      const PlannerSpec& spec) {
   SessionOptions session_options;
   session_options.checkpoint = options.checkpoint;
   session_options.scene = p.route.scene;
@@ -90,6 +92,7 @@ NavigationRow run_cell(const NavigationOptions& options, const PreparedRoute& p,
   state.commands.assign(n, {0.0, 0.0, 0.0});
   RouteProfile profile;
   for (int active = n; active > 0 && session.time() < p.time_limit;) {
+    if (options.progress.stopped()) return std::nullopt;
     for (int r = 0; r < n; ++r) {
       if (!trials[r].active) continue;
       driver.drive(r, session, state);
@@ -139,8 +142,9 @@ std::vector<NavigationRow> navigation_experiment(const NavigationOptions& option
   std::vector<NavigationRow> rows;
   for (const auto& route : routes) {
     for (const auto& spec : specs) {
-      if (options.progress.stopped()) return rows;
-      rows.push_back(run_cell(options, route, spec));
+      auto row = options.progress.stopped() ? std::nullopt : run_cell(options, route, spec);
+      if (!row) return rows;
+      rows.push_back(std::move(*row));
       options.progress.done(static_cast<int>(rows.size()), total);
     }
   }

@@ -54,6 +54,14 @@ PreparedRoute prepare_route(const std::string& path, const TrainConfig& config, 
   }
   check_route_extent(p.route, p.start, x0, x1, y0, y1);
   check_segment_betas(p.route, config, path);
+  // a route that ends where it starts would be "reached" at its first step
+  const Point2 end = p.route.segments.back().to;
+  const double reach = FollowerConfig{}.reach;
+  if (std::hypot(end.x - p.start.x, end.y - p.start.y) <= reach) {
+    throw ConfigError(path + ": key 'segment[" + std::to_string(p.route.segments.size()) +
+                      "].to': the last waypoint lies within " + std::to_string(reach).substr(0, 3) +
+                      " m of the start (the follower's reach): the route would be reached at once");
+  }
   p.time_limit = p.route.time_limit > 0 ? p.route.time_limit : default_time_limit(p.route, p.start);
   return p;
 }

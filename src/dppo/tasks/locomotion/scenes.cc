@@ -86,6 +86,10 @@ PlayScene make_play_scene(const std::string& spec, const TerrainConfig& config, 
   const auto colon = spec.find(':');
   const std::string name = spec.substr(0, colon);
   const std::string arg = colon == std::string::npos ? "" : spec.substr(colon + 1);
+  if (colon != std::string::npos && arg.empty()) {
+    throw std::invalid_argument("scene '" + spec + "': expected a value after ':' (" +
+                                scene_help() + ")");
+  }
   if (name == "flat" && arg.empty()) return {spec, std::nullopt, {0, 0, 0}};
   if (name == "course" && arg.empty())
     return {spec, obstacle_course(config.horizontal_scale), {CourseLayout::kStartX, 0, 0}};
