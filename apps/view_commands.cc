@@ -114,7 +114,7 @@ void add_record_command(CLI::App& app) {
   auto* command = app.add_subcommand(
       "record",
       "Render a trained locomotion policy without a display to an MP4 (ffmpeg) or a PNG "
-      "sequence, following a timeline file of commands and beta changes (see README).");
+      "sequence, following a timeline file of commands and beta changes (docs/watching.md).");
   auto args = std::make_shared<ViewArgs>();
   auto record = std::make_shared<viz::RecordOptions>();
   add_view_options(*command, *args);

@@ -5,7 +5,7 @@ that did not fall grouped by how they ended, with their share of the trials and 
 speed. A trial slower than 0.1 m/s over its whole duration "stood" (it never walked off), one
 that went back faster than that "backed away"; the others are placed along the ramp (course) or by distance to the step (step-up).
 
-    experiments/course_failures.py results/locomotion_rough/wang_alive2/course_ramp.json [...]
+    experiments/course_failures.py results/locomotion_rough/wang_alive2/course.json [...]
 """
 import json
 import sys

@@ -66,7 +66,7 @@ report "$root/critic_training" "dppo: the critic issue's training changes: tall 
 report "$root/navigation" "dppo: risk-aware navigation, beta planners on the obstacle course" \
   results/navigation
 report "$root/anymal_c" "dppo: the paper's robot (ANYbotics' URDF, legged_gym's ANYdrive network)" \
-  results/anymal_c/rough results/anymal_c/flat
+  results/anymal_c/*/
 [ -n "${REPORT_DIR:-}" ] && exit 0  # the comparison tables live beside their runs
 for terrain in flat rough; do
   if [ -d "results/algorithm_comparison/$terrain" ]; then

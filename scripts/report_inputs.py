@@ -135,7 +135,7 @@ def discover(paths):
                 else (name, "")
             # the folder's name, or for a folder named by its seed (tall_steps/seed1) both
             folder = run_name(os.path.dirname(os.path.abspath(path)))
-            if base in GENERIC_TABLE_NAMES:  # results/locomotion_rough/wang/risk_table.json: wang
+            if base in GENERIC_TABLE_NAMES:  # results/locomotion_rough/wang/course.json: wang
                 name = folder + sampled
             elif name.startswith("calibrate_"):  # critic_calibration/NAME/calibrate_pit: NAME_pit
                 name = folder + "_" + name[len("calibrate_"):]

@@ -41,7 +41,7 @@ struct TrainConfig {
   SacConfig sac;  // algorithm = sac | dsac
   RunnerConfig runner;
   // task sections (each task's keys are declared in its folder, its section listed in
-  // tasks/registry.cc)
+  // config/task_registry.cc)
   RiskyBridgeConfig risky_bridge;
   LocomotionConfig locomotion;
   PendulumConfig pendulum;

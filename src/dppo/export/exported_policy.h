@@ -30,7 +30,7 @@ struct ExportedPolicy {
   // metadata
   std::string task, algorithm, metric, sign_convention, observation_layout;
   double beta_min = 0, beta_max = 0;
-  std::string deployment;  // JSON: joint order, pose, gains, rate... (tasks/registry.h)
+  std::string deployment;  // JSON: joint order, pose, gains, rate... (config/task_registry.h)
 };
 
 // Every metadata field as one JSON object (TorchScript's `metadata`, the runtime file's header).

@@ -1,7 +1,7 @@
 // Configuration of the quadruped locomotion task ("locomotion.*"), grouped like legged_gym
 // (terrain, commands, rewards, noise, domain randomisation, control), its keys and their checks.
-// Defaults are legged_gym's ANYmal C rough setup (docs FACTS.md section 3) unless a comment says
-// otherwise.
+// Defaults are legged_gym's ANYmal C rough setup (legged_gym/envs/anymal_c/, docs/quadruped.md)
+// unless a comment says otherwise.
 #pragma once
 
 #include <string>
@@ -29,8 +29,8 @@ struct TerrainConfig {
   // 41 cm) and barrier (55 cm): legged_gym's stairs stop at 21 cm and its obstacles at 23 cm, so a
   // critic trained only on them has never seen a fall from a tall step. Of 20 columns: 2 smooth
   // slopes (one rising, one falling, as legged_gym), 2 rough slopes, 5 stairs up, 4 stairs down,
-  // 3 discrete, 2 gaps, 2 pits. An optional tenth share: tall steps (the critic issue's
-  // training change, configs/rough/*tall_steps*).
+  // 3 discrete, 2 gaps, 2 pits. An optional tenth share: tall steps (a training variant of the
+  // critic's study, experiments/critic_training.sh tall_steps).
   std::vector<double> proportions = {0.1, 0.1, 0.25, 0.2, 0.15, 0.0, 0.1, 0.1, 0.0};
   std::string type;           // if set, every column has this type (e.g. stairs_up, step)
   double step_height = 0.27;  // m, height of the single step of type "step"
@@ -61,7 +61,8 @@ struct ControlConfig {
 
 // MuJoCo's solver and contact settings, applied to the model file's. Defaults: the model file's
 // (elliptic cones, Newton, 20 iterations, tolerance 1e-8, impratio 100, friction at every contact).
-// MuJoCo Playground's Go1: pyramidal cones, 1 iteration, friction at the feet only (FACTS.md).
+// MuJoCo Playground's Go1: pyramidal cones, 1 iteration, friction at the feet only
+// (docs/physics.md).
 struct PhysicsConfig {
   std::string cone = "elliptic";  // elliptic | pyramidal friction cones
   std::string solver = "newton";  // newton | cg | pgs
