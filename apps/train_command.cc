@@ -166,7 +166,8 @@ void add_train_command(CLI::App& app) {
       ->add_option("--nproc", args->nproc,
                    "start N local ranks of one data-parallel run (each with its own envs and "
                    "--threads); for several machines set RANK, WORLD_SIZE, MASTER_ADDR, "
-                   "MASTER_PORT as for torchrun (docs/user_guide.md, "Training on several processes and machines")")
+                   "MASTER_PORT as for torchrun (docs/user_guide.md, 'Training on several "
+                   "processes and machines')")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
   command

@@ -2,9 +2,11 @@ add_executable(dppo_bench learner_bench.cc)
 target_link_libraries(dppo_bench PRIVATE dppo benchmark::benchmark)
 target_precompile_headers(dppo_bench REUSE_FROM dppo)
 
-# the runtime on its own: no LibTorch, as on a robot
+# the runtime's act() (header-only, no LibTorch in its path, as on a robot), on a file the
+# exporter writes
 add_executable(runtime_bench runtime_bench.cc)
-target_include_directories(runtime_bench PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(runtime_bench PRIVATE dppo)
+target_precompile_headers(runtime_bench REUSE_FROM dppo)
 
 # the locomotion env against raw MuJoCo on the same model and terrain
 add_executable(locomotion_bench locomotion_bench.cc)
@@ -25,3 +27,15 @@ target_precompile_headers(allreduce_bench REUSE_FROM dppo)
 add_executable(physics_bench physics_bench.cc)
 target_link_libraries(physics_bench PRIVATE dppo)
 target_precompile_headers(physics_bench REUSE_FROM dppo)
+
+# smoke runs at a tiny size, in the test suite: a bench that crashes or prints no figure fails
+# (runtime_bench once aborted unseen on a format change)
+if(BUILD_TESTING)
+  add_test(NAME Bench.RuntimeBenchTimesEveryKernelItRuns COMMAND runtime_bench)
+  set_tests_properties(Bench.RuntimeBenchTimesEveryKernelItRuns PROPERTIES
+                       PASS_REGULAR_EXPRESSION "portable +median +[0-9.]+ us")
+  add_test(NAME Bench.PhysicsBenchRunsTheReference
+           COMMAND physics_bench --envs 4 --steps 2 --threads 1 --only reference)
+  set_tests_properties(Bench.PhysicsBenchRunsTheReference PROPERTIES
+                       PASS_REGULAR_EXPRESSION "reference +[0-9]+ +[0-9]+")
+endif()

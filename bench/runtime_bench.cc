@@ -8,11 +8,15 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numeric>
 #include <random>
 #include <utility>
 #include <vector>
 
+#include "dppo/export/exported_policy.h"
 #include "dppo/runtime/policy_runtime.h"
 
 namespace {
@@ -24,30 +28,32 @@ size_t layer_floats(const std::vector<uint32_t>& widths) {
   return floats;
 }
 
-// A runtime file with random weights, in the documented format.
-std::vector<uint8_t> random_policy_file(const std::vector<uint32_t>& widths) {
-  std::vector<uint8_t> bytes(dppo::runtime::kMagic, dppo::runtime::kMagic + 8);
-  const auto put = [&](const void* p, size_t n) {
-    bytes.insert(bytes.end(), static_cast<const uint8_t*>(p), static_cast<const uint8_t*>(p) + n);
-  };
-  const uint32_t header[] = {dppo::runtime::kVersion, widths.front(), widths.back(),
-                             widths.front() - 1, 0};
-  put(header, sizeof header);
-  const float action_limit = 0;  // unsquashed (a PPO policy)
-  put(&action_limit, 4);
-  const uint32_t layers = static_cast<uint32_t>(widths.size() - 1);
-  put(&layers, 4);
-  put(widths.data(), 4 * widths.size());
+// A policy of layer widths `widths` with random weights, written by the exporter's own writer
+// (write_runtime_file) and read back as the runtime reads an export: the bench follows the format
+// wherever it goes.
+dppo::runtime::Policy random_policy(const std::vector<uint32_t>& widths) {
+  dppo::ExportedPolicy policy;
+  policy.num_obs = widths.front();
+  policy.num_actions = widths.back();
+  policy.beta_column = widths.front() - 1;
+  policy.activation = "elu";
+  policy.beta_min = -1.5, policy.beta_max = 1.5;
+  policy.mean.assign(widths.front(), 0.f);
+  policy.scale.assign(widths.front(), 1.f);
   std::mt19937 rng(1);
   std::normal_distribution<float> normal(0.f, 0.05f);
-  const size_t floats = 2 * widths.front() + layer_floats(widths);  // normaliser, then layers
-  for (size_t i = 0; i < floats; ++i) {
-    const float v = i < widths.front() ? 0.f : (i < 2 * widths.front() ? 1.f : normal(rng));
-    put(&v, 4);
+  for (size_t l = 1; l < widths.size(); ++l) {
+    dppo::DenseLayer layer{widths[l - 1], widths[l], {}, {}};
+    for (size_t i = 0; i < widths[l] * widths[l - 1]; ++i) layer.weight.push_back(normal(rng));
+    for (size_t i = 0; i < widths[l]; ++i) layer.bias.push_back(normal(rng));
+    policy.actor.push_back(std::move(layer));
   }
-  const uint32_t sum = dppo::runtime::fnv1a(bytes.data(), bytes.size());
-  put(&sum, 4);
-  return bytes;
+  const auto path = std::filesystem::temp_directory_path() / "dppo_runtime_bench.bin";
+  dppo::write_runtime_file(policy, path.string());
+  std::ifstream file(path, std::ios::binary);
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(file)), {});
+  std::filesystem::remove(path);
+  return dppo::runtime::Policy::from_bytes(bytes);
 }
 
 // Latency of `call` over 20,000 calls, the first 1,000 a warm-up: median, p90, p99, max.
@@ -106,7 +112,7 @@ void time_references(size_t floats, int steps) {
 int main() {
   using dppo::runtime::Kernel;
   const std::vector<uint32_t> widths = {236, 512, 256, 128, 12};
-  auto policy = dppo::runtime::Policy::from_bytes(random_policy_file(widths));
+  auto policy = random_policy(widths);
   std::printf(
       "runtime act() [236 -> 512 -> 256 -> 128 -> 12], ELU, 19,000 timed calls per kernel\n");
   const std::pair<Kernel, const char*> kernels[] = {

@@ -40,7 +40,11 @@ PAGE_NAMES = {pathlib.Path(n).name for n in TRACKED if n.endswith(".md")}
 
 def tracked_files():
     return [ROOT / n for n in TRACKED if pathlib.Path(n).suffix in TEXT and (ROOT / n).is_file()
-            and not n.startswith(("results/", "assets/", ".ci/")) and n != ".gitignore"]
+            and not n.startswith(("results/", "assets/", ".ci/")) and n not in SELF]
+
+
+# this checker and its test name stale pointers on purpose; .gitignore names generated files
+SELF = {"tests/check_paths.py", "tests/python/test_paths.py", ".gitignore"}
 
 
 def slug(heading):
