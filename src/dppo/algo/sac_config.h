@@ -21,10 +21,10 @@ struct SacConfig {
   double polyak = 0.995;                  // target <- polyak target + (1 - polyak) online
   double max_grad_norm = 1.0;
   double gamma = 0.99;
-  double action_limit = 1.0;    // actions are limit * tanh(u); the authors use 100 (docs/variants.md)
-  int replay_size = 1000000;    // transitions kept (ring)
-  int batch_size = 256;         // transitions per gradient step
-  int gradient_steps = 32;      // gradient steps per iteration (update-to-data ratio)
+  double action_limit = 1.0;  // actions are limit * tanh(u); the authors use 100 (docs/variants.md)
+  int replay_size = 1000000;  // transitions kept (ring)
+  int batch_size = 256;       // transitions per gradient step
+  int gradient_steps = 32;    // gradient steps per iteration (update-to-data ratio)
   int learning_starts = 10000;  // transitions of uniform random actions before the first update
 };
 
