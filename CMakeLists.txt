@@ -140,7 +140,7 @@ execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_S
 if(NOT DPPO_GIT_COMMIT)
   set(DPPO_GIT_COMMIT unknown)
 endif()
-# `dppo report` runs scripts/report.py with the Python that has matplotlib (Debian's)
+# `dppo report` runs scripts/report/report.py with the Python that has matplotlib (Debian's)
 set(DPPO_REPORT_PYTHON /usr/bin/python3 CACHE FILEPATH "the Python `dppo report` runs")
 set_source_files_properties(${PROJECT_SOURCE_DIR}/apps/report_command.cc PROPERTIES
                             COMPILE_DEFINITIONS

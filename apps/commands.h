@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "dppo/checkpoint/checkpoint.h"
 #include "dppo/config/train_config.h"
 #include "dppo/eval/cells.h"
-#include "dppo/runner/checkpoint.h"
 
 namespace dppo::cli {
 

@@ -1,5 +1,5 @@
-// `dppo report`: scripts/report.py (figures and an HTML page from runs and tables) run by the
-// Python the build found, from the installed share/dppo/scripts or the source tree.
+// `dppo report`: scripts/report/report.py (figures and an HTML page from runs and tables) run by
+// the Python the build found, from the installed share/dppo/scripts or the source tree.
 #include <unistd.h>
 
 #include <cerrno>
@@ -23,12 +23,12 @@ struct ReportArgs {
 std::filesystem::path report_script() {
   std::error_code error;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", error);
-  const auto installed = exe.parent_path().parent_path() / "share/dppo/scripts/report.py";
+  const auto installed = exe.parent_path().parent_path() / "share/dppo/scripts/report/report.py";
   if (!error && std::filesystem::exists(installed)) return installed;
-  const std::filesystem::path source = DPPO_SOURCE_DIR "/scripts/report.py";
+  const std::filesystem::path source = DPPO_SOURCE_DIR "/scripts/report/report.py";
   if (std::filesystem::exists(source)) return source;
-  throw std::runtime_error("report: scripts/report.py not found (looked in " + installed.string() +
-                           " and " + source.string() + ")");
+  throw std::runtime_error("report: scripts/report/report.py not found (looked in " +
+                           installed.string() + " and " + source.string() + ")");
 }
 
 int run_report(const ReportArgs& args) {
@@ -53,7 +53,7 @@ void add_report_command(CLI::App& app) {
       "report",
       "Figures and one self-contained HTML page from training runs (directories with "
       "metrics.jsonl) and tables (eval, stepup, course, navigate, calibrate --out): "
-      "scripts/report.py.");
+      "scripts/report/report.py.");
   auto args = std::make_shared<ReportArgs>();
   command->add_option("paths", args->paths, "runs, tables or directories of them (two deep)")
       ->required()

@@ -9,10 +9,10 @@
 #include <sstream>
 
 #include "commands.h"
+#include "dppo/checkpoint/checkpoint.h"
 #include "dppo/config/config_file.h"
 #include "dppo/distributed/collective.h"
 #include "dppo/eval/risk_sweep.h"
-#include "dppo/runner/checkpoint.h"
 #include "dppo/runner/trainer.h"
 #include "dppo/util/files.h"
 #include "launch_ranks.h"

@@ -5,9 +5,9 @@
 
 #include "commands.h"
 #include "dppo/eval/navigation.h"
-#include "dppo/eval/obstacle_course.h"
+#include "dppo/eval/quadruped/obstacle_course.h"
+#include "dppo/eval/quadruped/step_up.h"
 #include "dppo/eval/risk_sweep.h"
-#include "dppo/eval/step_up.h"
 
 namespace dppo::cli {
 

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "commands.h"
-#include "dppo/eval/teleop.h"
+#include "dppo/play/teleop.h"
 #include "dppo/tasks/locomotion/scenes.h"
 #include "dppo/viz/recorder.h"
 #include "dppo/viz/viewer.h"

@@ -38,4 +38,19 @@ if(BUILD_TESTING)
            COMMAND physics_bench --envs 4 --steps 2 --threads 1 --only reference)
   set_tests_properties(Bench.PhysicsBenchRunsTheReference PROPERTIES
                        PASS_REGULAR_EXPRESSION "reference +[0-9]+ +[0-9]+")
+  add_test(NAME Bench.LocomotionBenchStepsTheEnvAndRawPhysics
+           COMMAND locomotion_bench --envs 4 --steps 2 --variant flat)
+  set_tests_properties(Bench.LocomotionBenchStepsTheEnvAndRawPhysics PROPERTIES
+                       PASS_REGULAR_EXPRESSION "env policy steps/s: 1 thread [0-9]+, 2 threads [0-9]+")
+  add_test(NAME Bench.TerrainGeometryBenchComparesHeightFieldAndBoxes
+           COMMAND terrain_geometry_bench --robots 2 --steps 20 --levels 2)
+  set_tests_properties(Bench.TerrainGeometryBenchComparesHeightFieldAndBoxes PROPERTIES
+                       PASS_REGULAR_EXPRESSION "\\| x[0-9]+\\.[0-9]+")
+  add_test(NAME Bench.AllreduceBenchTimesEveryCollective COMMAND allreduce_bench 2)
+  set_tests_properties(Bench.AllreduceBenchTimesEveryCollective PROPERTIES
+                       PASS_REGULAR_EXPRESSION "fingerprint \\+ check[^\n]*median +[0-9.]+ us")
+  add_test(NAME Bench.LearnerBenchRunsAKernel
+           COMMAND dppo_bench --benchmark_filter=BM_DistortedValue --benchmark_min_time=0.01)
+  set_tests_properties(Bench.LearnerBenchRunsAKernel PROPERTIES
+                       PASS_REGULAR_EXPRESSION "BM_DistortedValue +[0-9.]+ ms")
 endif()

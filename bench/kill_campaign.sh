@@ -3,7 +3,7 @@
 # (KILL_MIN..KILL_MAX s in, default 1.5-6: mostly mid-training), resumed to a fixed length (or
 # started again if killed before the first checkpoint), and checked: the resume succeeds, metrics.jsonl
 # holds iterations 1..ITERATIONS in order exactly once, so do the TensorBoard event files (read
-# by tests/read_tfevents.py, which checks every record's CRC), no temporary file is left, and
+# by tests/support/read_tfevents.py, which checks every record's CRC), no temporary file is left, and
 # latest.pt loads (sealed and intact).
 #   bench/kill_campaign.sh [N=100] [WORK_DIR=/tmp/dppo_kill_campaign]   (DPPO=binary to override)
 set -uo pipefail
@@ -35,7 +35,7 @@ for ((k = 1; k <= runs; ++k)); do
   fi
   got=$(python3 -c "import json,sys; print(' '.join(str(json.loads(l)['iteration']) for l in open(sys.argv[1])))" "$dir/metrics.jsonl")
   want=$(seq -s ' ' 1 $iterations)
-  logged=$(/usr/bin/python3 tests/read_tfevents.py "$dir" 2>&1 | python3 -c "import json, sys
+  logged=$(/usr/bin/python3 tests/support/read_tfevents.py "$dir" 2>&1 | python3 -c "import json, sys
 print(' '.join(str(e['step']) for e in map(json.loads, sys.stdin) if e['tag'] == 'Perf/total_fps'))" 2>&1)
   leftovers=$(find "$dir" -name '*.tmp*' | wc -l)
   if [ "$got" != "$want" ] || [ "$logged" != "$want" ] || [ "$leftovers" -ne 0 ]; then

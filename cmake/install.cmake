@@ -13,10 +13,8 @@ install(TARGETS ${DPPO_INSTALL_TARGETS} EXPORT dppoTargets
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/dppo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.h")
 # `dppo report`'s script, found beside the installed command
-install(FILES ${PROJECT_SOURCE_DIR}/scripts/report.py ${PROJECT_SOURCE_DIR}/scripts/report_inputs.py
-              ${PROJECT_SOURCE_DIR}/scripts/report_figures.py
-              ${PROJECT_SOURCE_DIR}/scripts/report_navigation.py
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/dppo/scripts)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/report DESTINATION ${CMAKE_INSTALL_DATADIR}/dppo/scripts
+        FILES_MATCHING PATTERN "*.py")
 set(DPPO_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/dppo)
 install(EXPORT dppoTargets NAMESPACE dppo:: DESTINATION ${DPPO_CMAKE_DIR})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/dppoConfig.cmake.in

@@ -15,8 +15,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent / "scripts"))
-from report_inputs import mean_and_band  # noqa: E402
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent / "scripts" / "report"))
+from inputs import mean_and_band  # noqa: E402
 
 # the evaluation's columns, and the training return (the stochastic policy's mean episode
 # return in the last iteration that ended episodes, on the training reward): a view of each

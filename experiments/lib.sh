@@ -39,13 +39,16 @@ method_config() {
     echo "--config configs/locomotion_$1.toml --config configs/methods/$2.toml"
   elif [ -f "configs/$1/$2.toml" ]; then
     echo "--config configs/$1/$2.toml"
+  elif [ "$1" = rough ] && [ -f "configs/physics/$2.toml" ]; then
+    echo "--config configs/physics/$2.toml"  # a physics candidate: the method with other physics
   elif [ -f "configs/methods/$2.toml" ]; then
     local physics=""
     [ "$1" = rough ] && physics=" --config configs/physics/model_file.toml"
     echo "--config configs/locomotion_$1.toml --config configs/robots/anymal_c_like.toml$physics" \
       "--config configs/methods/$2.toml"
   else
-    echo "no config for '$2' on $1 terrain (configs/methods/$2.toml, configs/$1/$2.toml)" >&2
+    echo "no config for '$2' on $1 terrain (configs/methods/$2.toml, configs/$1/$2.toml," \
+      "configs/physics/$2.toml)" >&2
     return 1
   fi
 }

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The figures of README and docs/: scripts/report.py over what results/ keeps, one report per experiment:
+# The figures of README and docs/: scripts/report/report.py over what results/ keeps, one report per experiment:
 #   results/report/risky_bridge/  the risk testbed: DPPO-Wang's ten seeds, the baselines and the
 #                                 critic's calibration (results/risk_testbed/{wang,cvar,ppo})
 #   results/report/rough/         the rough-terrain quadruped runs, one group per method, and their
@@ -22,7 +22,7 @@
 #   results/report/anymal_c/      the paper's robot (experiments/anymal_c.sh): its runs, the critic's
 #                                 calibration during their training, their tables
 #   experiments/report.sh         (REPORT_DIR=DIR: the reports into DIR instead, results/ untouched:
-#                                 how tests/report_reproducible.sh checks that no figure changes)
+#                                 how tests/check_report_figures.sh checks that no figure changes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="${REPORT_DIR:-results/report}"
@@ -31,7 +31,7 @@ report() {
   shift 2
   local inputs=()
   for path in "$@"; do [ -e "$path" ] && inputs+=("$path"); done
-  [ ${#inputs[@]} -gt 0 ] && /usr/bin/python3 scripts/report.py "${inputs[@]}" --out "$out" \
+  [ ${#inputs[@]} -gt 0 ] && /usr/bin/python3 scripts/report/report.py "${inputs[@]}" --out "$out" \
     --title "$title"
   return 0
 }

@@ -10,13 +10,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source experiments/lib.sh
 dppo="${DPPO:-build/dppo}"
+# (tall_steps_seed2 and tall_steps_seed3 were measured the same way from the tall-step seeds 2 and
+# 3, whose checkpoints left the tree to keep it within its budget: `git show bc091e1:PATH`)
 checkpoints=(
   "shipped results/locomotion_rough/wang/latest.pt"
   "alive2 results/locomotion_rough/wang_alive2/latest.pt"
   "f80 results/refusal_study/f80/seed1/latest.pt"
   "tall_steps_seed1 results/critic_training/tall_steps/seed1/latest.pt"
-  "tall_steps_seed2 results/critic_training/tall_steps/seed2/latest.pt"
-  "tall_steps_seed3 results/critic_training/tall_steps/seed3/latest.pt"
   "sees_beta results/critic_training/sees_beta/seed1/latest.pt"
 )
 for entry in "${checkpoints[@]}"; do

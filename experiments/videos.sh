@@ -11,9 +11,9 @@ mkdir -p "$out"
 pair=(--run "$run" --betas=-1.5,1.5)
 for height in 0.27 0.41; do
   build/dppo record "${pair[@]}" --scene "step:$height" \
-    --timeline experiments/timelines/step_up.toml --out "$out/step_${height}.mp4"
+    --timeline configs/timelines/step_up.toml --out "$out/step_${height}.mp4"
 done
-build/dppo record "${pair[@]}" --scene course --timeline experiments/timelines/course.toml \
+build/dppo record "${pair[@]}" --scene course --timeline configs/timelines/course.toml \
   --out "$out/course.mp4"
-build/dppo record --run "$run" --scene course --timeline experiments/timelines/operator.toml \
+build/dppo record --run "$run" --scene course --timeline configs/timelines/operator.toml \
   --out "$out/operator.mp4"

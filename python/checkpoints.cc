@@ -3,10 +3,10 @@
 // and critic run here, and the export formats are written by the library's own writers.
 #include <torch/csrc/utils/pybind.h>
 
+#include "dppo/checkpoint/checkpoint.h"
 #include "dppo/config/config_file.h"
 #include "dppo/export/exported_policy.h"
 #include "dppo/risk/distortion_tensor.h"
-#include "dppo/runner/checkpoint.h"
 #include "python/bindings.h"
 
 namespace py = pybind11;

@@ -85,11 +85,11 @@ void rollout_args(const torch::Tensor& rewards, const torch::Tensor& terminated,
 }  // namespace
 
 void bind_risk(py::module_& m) {
-  py::enum_<RiskMetric>(m, "RiskMetric")
-      .value("neutral", RiskMetric::kNeutral)
-      .value("wang", RiskMetric::kWang)
-      .value("cvar", RiskMetric::kCvar)
-      .value("var", RiskMetric::kVar);
+  // the config's names (risk/distortion.h): a new metric appears here with no change
+  py::enum_<RiskMetric> metrics(m, "RiskMetric");
+  for (const auto& [metric, name] : kRiskMetricNames.entries) {
+    metrics.value(std::string(name).c_str(), metric);
+  }
   m.def("parse_risk_metric", [](const std::string& name) { return parse_risk_metric(name); });
   m.def("sign_convention", &sign_convention, py::arg("metric"));
   m.def("training_range", &default_training_range, py::arg("metric"));

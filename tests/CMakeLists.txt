@@ -3,7 +3,7 @@ file(GLOB DPPO_TEST_SOURCES CONFIGURE_DEPENDS *_test.cc)
 if(NOT DPPO_WITH_VIZ)
   list(FILTER DPPO_TEST_SOURCES EXCLUDE REGEX "viz_test.cc")
 endif()
-add_executable(dppo_tests ${DPPO_TEST_SOURCES} test_main.cc)
+add_executable(dppo_tests ${DPPO_TEST_SOURCES} support/test_main.cc)
 target_link_libraries(dppo_tests PRIVATE dppo GTest::gtest)
 if(DPPO_WITH_VIZ)
   target_link_libraries(dppo_tests PRIVATE dppo_viz)
@@ -33,18 +33,18 @@ set_tests_properties(Embedding.FindPackageConsumerBuildsAndRuns
 
 # the rooms of src/dppo/ include each other without a cycle (docs/design.md)
 add_test(NAME Design.RoomsIncludeEachOtherWithoutACycle
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/room_layers.py ${PROJECT_SOURCE_DIR})
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_rooms.py ${PROJECT_SOURCE_DIR})
 
 # the report page in a real browser (headless Chromium): every figure loads, the page is not blank
 add_test(NAME Report.PageLoadsInHeadlessChromium
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/report_test)
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_page.py ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/check_report_page)
 set_tests_properties(Report.PageLoadsInHeadlessChromium PROPERTIES TIMEOUT 300)
 
 # results/report/'s figures are what experiments/report.sh draws from the kept results
 add_test(NAME Report.KeptFiguresAreReproducedByteForByte
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_reproducible.sh ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/report_reproducible)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_report_figures.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/check_report_figures)
 set_tests_properties(Report.KeptFiguresAreReproducedByteForByte PROPERTIES TIMEOUT 600)
 
 # the loaders under libFuzzer with AddressSanitizer and UndefinedBehaviorSanitizer (a short run;

@@ -10,7 +10,7 @@
 
 #include "dppo/risk/distortion.h"
 #include "dppo/util/json.h"
-#include "test_policies.h"
+#include "support/test_policies.h"
 
 namespace dppo {
 namespace {

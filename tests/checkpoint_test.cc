@@ -1,4 +1,4 @@
-#include "dppo/runner/checkpoint.h"
+#include "dppo/checkpoint/checkpoint.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>

@@ -6,11 +6,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "cli_run.h"
+#include "support/cli_run.h"
 #include "dppo/runner/metrics_log.h"
 #include "dppo/tasks/locomotion/robot.h"
 #include "dppo/tasks/locomotion/scenes.h"
-#include "test_policies.h"
+#include "support/test_policies.h"
 
 namespace {
 

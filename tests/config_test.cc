@@ -6,6 +6,7 @@
 
 #include "dppo/config/config_file.h"
 #include "dppo/config/make_algorithm.h"
+#include "dppo/play/timeline.h"
 
 namespace dppo {
 namespace {
@@ -186,6 +187,10 @@ TEST(Config, ShippedConfigsAreValid) {  // a method's file on each terrain's
     if (entry.path().extension() != ".toml") continue;
     const auto folder = entry.path().parent_path().filename();
     if (folder == "routes") continue;  // navigation_test.cc's
+    if (folder == "timelines") {       // the viewer's and the recorder's
+      EXPECT_NO_THROW(load_timeline(entry.path().string())) << entry.path();
+      continue;
+    }
     const bool method = folder == "methods";
     methods += method;
     for (const char* terrain : {"locomotion_flat.toml", "locomotion_rough.toml"}) {

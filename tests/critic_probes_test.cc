@@ -1,6 +1,6 @@
 // The critic probes of step-up and course trials: realised returns in closed form, the fall
 // ending the return, the bootstrap spread over the last state's quantiles, and calibration.
-#include "dppo/eval/critic_probes.h"
+#include "dppo/eval/quadruped/critic_probes.h"
 
 #include <gtest/gtest.h>
 

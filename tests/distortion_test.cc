@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <numeric>
 
 #include "dppo/risk/distortion_tensor.h"
@@ -47,6 +48,8 @@ TEST(Distortion, AverseWeightsFavourLowQuantiles) {
   EXPECT_LT(mean_rank(distortion_weights(RiskMetric::kWang, 1.0, 50)), uniform - 5);
   EXPECT_GT(mean_rank(distortion_weights(RiskMetric::kWang, -1.0, 50)), uniform + 5);
   EXPECT_LT(mean_rank(distortion_weights(RiskMetric::kCvar, 0.3, 50)), uniform - 5);
+  EXPECT_LT(mean_rank(distortion_weights(RiskMetric::kPow, -2.0, 50)), uniform - 5);
+  EXPECT_GT(mean_rank(distortion_weights(RiskMetric::kPow, 2.0, 50)), uniform + 5);
   // more averse, lower value
   const std::vector<double> q = {-3, -1, 0, 2, 5, 9};
   EXPECT_LT(distorted_value(RiskMetric::kWang, 1.5, q), distorted_value(RiskMetric::kWang, 0.5, q));
@@ -59,6 +62,48 @@ TEST(Distortion, WangMatchesClosedFormOnTwoQuantiles) {
   const auto w = distortion_weights(RiskMetric::kWang, 0.8, 2);
   EXPECT_NEAR(w[0], normal_cdf(0.8), 1e-12);
   EXPECT_NEAR(normal_cdf(0.8), 0.7881446014166034, 1e-12);
+}
+
+// IQN's Pow reads the quantile at b(tau); the CDF distortion is b^-1 in closed form
+TEST(Distortion, PowWeightsAreTheClosedForm) {
+  const int n = 10;
+  for (double beta : {-2.0, -0.5, 0.0, 1.5, 30.0}) {
+    const auto g = [beta](double tau) {
+      return beta >= 0 ? std::pow(tau, 1 + beta) : 1 - std::pow(1 - tau, 1 - beta);
+    };
+    const auto w = distortion_weights(RiskMetric::kPow, beta, n);
+    for (int k = 1; k <= n; ++k) {
+      EXPECT_NEAR(w[k - 1], g(double(k) / n) - g(double(k - 1) / n), 1e-12) << beta << " " << k;
+    }
+  }
+  EXPECT_NEAR(distortion_weights(RiskMetric::kPow, -2.0, 2)[0], 0.875, 1e-12);  // 1 - 0.5^3
+}
+
+// CPW reads the quantile at w_eta(tau): the cumulative weights are w_eta^-1 of k / n to 1e-12,
+// i.e. w_eta (increasing) brackets k / n between the sums -+ 1e-12 (w_eta itself is too steep
+// near 0 and 1 at small eta to compare its values)
+TEST(Distortion, CpwWeightsInvertTverskyKahneman) {
+  const int n = 50;
+  for (double eta : {0.3, 0.5, 0.71, 1.0, 1.5}) {
+    const auto w = distortion_weights(RiskMetric::kCpw, eta, n);
+    double cumulative = 0;
+    for (int k = 1; k <= n; ++k) {
+      EXPECT_GE(w[k - 1], 0.0);
+      cumulative += w[k - 1];
+      const double u = double(k) / n;
+      EXPECT_LE(tversky_kahneman(eta, std::max(cumulative - 1e-12, 0.0)), u) << eta << " " << k;
+      EXPECT_GE(tversky_kahneman(eta, std::min(cumulative + 1e-12, 1.0)), u) << eta << " " << k;
+    }
+    EXPECT_NEAR(cumulative, 1.0, 1e-12);
+  }
+  for (double x : distortion_weights(RiskMetric::kCpw, 1.0, 7)) EXPECT_NEAR(x, 1.0 / 7, 1e-12);
+  // w_0.71(0.5) = 0.5^0.71 / (2 0.5^0.71)^(1 / 0.71), and eta < 1 moves weight off both tails
+  EXPECT_NEAR(tversky_kahneman(0.71, 0.5),
+              std::pow(0.5, 0.71) / std::pow(2 * std::pow(0.5, 0.71), 1 / 0.71), 1e-15);
+  const auto middle = distortion_weights(RiskMetric::kCpw, 0.71, n);
+  EXPECT_LT(middle.front(), 1.0 / n);
+  EXPECT_LT(middle.back(), 1.0 / n);
+  EXPECT_GT(middle[n / 2], 1.0 / n);
 }
 
 TEST(Distortion, NormalQuantileInvertsCdf) {
@@ -76,15 +121,22 @@ TEST(Distortion, InvalidInputsAreRejected) {
   EXPECT_THROW(parse_risk_metric("wangg"), std::invalid_argument);
   EXPECT_THROW(distortion_weights(RiskMetric::kCvar, 0.0, 5), std::invalid_argument);
   EXPECT_THROW(distortion_weights(RiskMetric::kCvar, 1.5, 5), std::invalid_argument);
+  EXPECT_THROW(distortion_weights(RiskMetric::kCpw, 0.2, 5), std::invalid_argument);
+  EXPECT_THROW(distortion_weights(RiskMetric::kPow, 51.0, 5), std::invalid_argument);
 }
 
 TEST(Distortion, TensorVersionMatchesScalar) {
   const std::vector<double> betas = {-1.5, -0.2, 0.0, 0.9, 1.5};
   const auto quantiles = torch::randn({5, 33}, torch::kFloat64);
-  for (auto [metric, scale] : std::vector<std::pair<RiskMetric, double>>{
-           {RiskMetric::kWang, 1.0}, {RiskMetric::kCvar, 0.0}, {RiskMetric::kNeutral, 1.0}}) {
+  for (auto [metric, scale] :
+       std::vector<std::pair<RiskMetric, double>>{{RiskMetric::kWang, 1.0},
+                                                  {RiskMetric::kCvar, 0.0},
+                                                  {RiskMetric::kNeutral, 1.0},
+                                                  {RiskMetric::kPow, 1.0},
+                                                  {RiskMetric::kCpw, 0.0}}) {
     std::vector<double> b = betas;
     if (metric == RiskMetric::kCvar) b = {0.05, 0.2, 0.5, 0.77, 1.0};
+    if (metric == RiskMetric::kCpw) b = {0.3, 0.5, 0.71, 1.0, 1.5};
     const auto beta = torch::tensor(b, torch::kFloat64);
     const auto w = distortion_weights(metric, beta, 33);
     const auto values = distorted_value(metric, quantiles, beta);

@@ -16,12 +16,12 @@
 #include <sstream>
 #include <thread>
 
-#include "cli_run.h"
+#include "support/cli_run.h"
 #include "dppo/algo/ppo.h"
+#include "dppo/checkpoint/checkpoint.h"
 #include "dppo/config/train_config.h"
 #include "dppo/distributed/collective.h"
 #include "dppo/distributed/data_parallel.h"
-#include "dppo/runner/checkpoint.h"
 
 namespace dppo {
 namespace {

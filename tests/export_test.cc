@@ -82,7 +82,7 @@ void expect_close(const torch::Tensor& a, const torch::Tensor& b, const std::str
   EXPECT_LT(error, 1e-5) << what << ": max abs difference " << error;
 }
 
-// Runs an evaluator program on the inputs (format of tests/onnx_eval.js), returns its outputs.
+// Runs an evaluator program on the inputs (format of tests/support/onnx_eval.js), returns its outputs.
 std::map<std::string, torch::Tensor> run_evaluator(const std::string& program,
                                                    const fs::path& model, const Inputs& in) {
   const auto input = temp_dir() / "onnx_in.txt", output = temp_dir() / "onnx_out.txt";
@@ -162,7 +162,7 @@ TEST_P(ExportParity, LibTorchTorchScriptOnnxAndRuntimeAgree) {
 
   // TorchScript in Python
   const auto python =
-      run_evaluator("/usr/bin/python3 " DPPO_SOURCE_DIR "/tests/torchscript_eval.py", ts, in);
+      run_evaluator("/usr/bin/python3 " DPPO_SOURCE_DIR "/tests/support/torchscript_eval.py", ts, in);
   ASSERT_TRUE(python.count("action") && python.count("quantiles"));
   expect_close(python.at("action"), reference, "python torchscript action");
   expect_close(python.at("quantiles"), reference_quantiles, "python torchscript quantiles");
@@ -183,7 +183,7 @@ TEST_P(ExportParity, LibTorchTorchScriptOnnxAndRuntimeAgree) {
   EXPECT_TRUE(has_sign_convention);
   const auto outputs =
       run_evaluator("NODE_PATH=" DPPO_SOURCE_DIR "/.deps/node/node_modules node " DPPO_SOURCE_DIR
-                    "/tests/onnx_eval.js",
+                    "/tests/support/onnx_eval.js",
                     onnx_path, in);
   ASSERT_TRUE(outputs.count("action") && outputs.count("quantiles"));
   expect_close(outputs.at("action"), reference, "onnx action");
@@ -214,7 +214,7 @@ TEST(ExportSquashed, DsacActorAgreesInLibTorchTorchScriptOnnxAndRuntime) {
   expect_runtime_close(rt, in, reference);
   const auto onnx =
       run_evaluator("NODE_PATH=" DPPO_SOURCE_DIR "/.deps/node/node_modules node " DPPO_SOURCE_DIR
-                    "/tests/onnx_eval.js",
+                    "/tests/support/onnx_eval.js",
                     onnx_path, in);
   ASSERT_TRUE(onnx.count("action"));
   expect_close(onnx.at("action"), reference, "onnx action");

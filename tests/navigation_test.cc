@@ -11,10 +11,10 @@
 #include <fstream>
 #include <numbers>
 
-#include "dppo/eval/route_driver.h"
+#include "dppo/play/route_driver.h"
 #include "dppo/tasks/locomotion/scenes.h"
 #include "dppo/util/field.h"
-#include "test_policies.h"
+#include "support/test_policies.h"
 
 namespace dppo {
 namespace {

@@ -10,16 +10,16 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 
-#include "cli_run.h"
+#include "support/cli_run.h"
 #include "dppo/config/config_file.h"
-#include "dppo/eval/obstacle_course.h"
-#include "dppo/eval/play_session.h"
+#include "dppo/eval/quadruped/obstacle_course.h"
+#include "dppo/eval/quadruped/step_up.h"
 #include "dppo/eval/risk_sweep.h"
-#include "dppo/eval/step_up.h"
-#include "dppo/eval/teleop.h"
-#include "dppo/eval/timeline.h"
+#include "dppo/play/play_session.h"
+#include "dppo/play/teleop.h"
+#include "dppo/play/timeline.h"
 #include "dppo/tasks/locomotion/scenes.h"
-#include "test_policies.h"
+#include "support/test_policies.h"
 
 namespace dppo {
 namespace {

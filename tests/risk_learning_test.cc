@@ -7,7 +7,7 @@
 
 #include <filesystem>
 
-#include "cli_run.h"
+#include "support/cli_run.h"
 #include "dppo/eval/risk_sweep.h"
 
 namespace dppo {

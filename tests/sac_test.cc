@@ -10,10 +10,10 @@
 #include <filesystem>
 
 #include "dppo/algo/algorithm_traits.h"
+#include "dppo/checkpoint/checkpoint.h"
 #include "dppo/config/config_file.h"
 #include "dppo/config/make_algorithm.h"
 #include "dppo/eval/risk_sweep.h"
-#include "dppo/runner/checkpoint.h"
 #include "dppo/runner/trainer.h"
 
 namespace dppo {

@@ -1,5 +1,5 @@
 // TensorBoard event files: the checksum against CRC-32C's published check value, rsl_rl's tags,
-// and a real training run read back by an independent reader (tests/read_tfevents.py: protoc's
+// and a real training run read back by an independent reader (tests/support/read_tfevents.py: protoc's
 // Python classes, its own framing and CRC-32C checks).
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <set>
 #include <sstream>
 
-#include "cli_run.h"
+#include "support/cli_run.h"
 #include "dppo/runner/tensorboard_writer.h"
 #include "dppo/util/json.h"
 
@@ -40,7 +40,7 @@ TEST(TensorBoard, TagsFollowRslRl) {
 // (tag, step) -> value of every scalar the reader found; fails the test if it cannot read them
 // or finds an iteration's scalar twice
 std::map<std::pair<std::string, int64_t>, double> read_events(const fs::path& dir, int* files) {
-  const auto r = testing::run_shell("/usr/bin/python3 " DPPO_SOURCE_DIR "/tests/read_tfevents.py " +
+  const auto r = testing::run_shell("/usr/bin/python3 " DPPO_SOURCE_DIR "/tests/support/read_tfevents.py " +
                                     dir.string() + " 2>/dev/null");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   std::map<std::pair<std::string, int64_t>, double> values;
@@ -108,7 +108,7 @@ TEST(TensorBoard, AnIndependentReaderReadsBackEveryScalarOfATrainingRun) {
     f.put('\x7f');
   }
   const auto damaged = testing::run_shell(
-      "/usr/bin/python3 " DPPO_SOURCE_DIR "/tests/read_tfevents.py " + dir.string());
+      "/usr/bin/python3 " DPPO_SOURCE_DIR "/tests/support/read_tfevents.py " + dir.string());
   EXPECT_NE(damaged.exit_code, 0);
   EXPECT_NE(damaged.output.find("checksum mismatch"), std::string::npos) << damaged.output;
 }

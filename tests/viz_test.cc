@@ -8,13 +8,13 @@
 #include <filesystem>
 #include <fstream>
 
-#include "cli_run.h"
+#include "support/cli_run.h"
+#include "dppo/checkpoint/checkpoint.h"
 #include "dppo/config/config_file.h"
-#include "dppo/eval/timeline.h"
-#include "dppo/runner/checkpoint.h"
+#include "dppo/play/timeline.h"
 #include "dppo/viz/headless_gl.h"
 #include "dppo/viz/renderer.h"
-#include "test_policies.h"
+#include "support/test_policies.h"
 
 namespace dppo::viz {
 namespace {

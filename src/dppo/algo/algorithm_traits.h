@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "dppo/algo/ppo_config.h"
-#include "dppo/algo/sac_config.h"
+#include "dppo/algo/algorithm_kind.h"
+#include "dppo/algo/critic_config.h"
 
 namespace dppo {
 
@@ -17,12 +17,15 @@ struct AlgorithmTraits {
   // learns from a replay buffer with a squashed actor (sac.action_limit * tanh) and reads [sac]
   bool off_policy;
   std::optional<CriticKind> critic;  // the critic.kind it needs (none: either, PPO / DPPO)
+  // the method's name in tables with an expected critic, and before "-<metric>" with quantiles
+  const char* expected_name;
+  const char* distributional_name;
 };
 
 inline constexpr AlgorithmTraits kAlgorithms[] = {
-    {AlgorithmKind::kPpo, false, std::nullopt},  // PPO, or DPPO with critic.kind = quantile
-    {AlgorithmKind::kSac, true, CriticKind::kExpected},
-    {AlgorithmKind::kDsac, true, CriticKind::kQuantile},
+    {AlgorithmKind::kPpo, false, std::nullopt, "ppo", "dppo"},  // DPPO: critic.kind = quantile
+    {AlgorithmKind::kSac, true, CriticKind::kExpected, "sac", "sac"},
+    {AlgorithmKind::kDsac, true, CriticKind::kQuantile, "dsac", "dsac"},
 };
 
 inline const AlgorithmTraits& algorithm_traits(AlgorithmKind kind) {

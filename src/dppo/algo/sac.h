@@ -12,7 +12,7 @@
 #include <string>
 
 #include "dppo/algo/algorithm.h"
-#include "dppo/algo/ppo_config.h"
+#include "dppo/algo/critic_config.h"
 #include "dppo/algo/replay_buffer.h"
 #include "dppo/algo/sac_config.h"
 #include "dppo/distributed/collective.h"

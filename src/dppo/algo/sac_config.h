@@ -1,16 +1,10 @@
-// The algorithm of a run and the section of the off-policy ones: SAC (Haarnoja et al. 2018, with
+// The section of the off-policy algorithms ([sac]): SAC (Haarnoja et al. 2018, with
 // automatic temperature) and DSAC (Ma et al. 2020: SAC with twin quantile critics whose actor
 // maximises the risk-distorted value, the paper's off-policy baseline). Defaults follow the
 // authors' rsl_rl (algorithms/sac.py) except where docs/variants.md ("SAC and DSAC") says why.
 #pragma once
 
-#include "dppo/util/enum_names.h"
-
 namespace dppo {
-
-enum class AlgorithmKind { kPpo, kSac, kDsac };
-inline constexpr EnumNames<AlgorithmKind, 3> kAlgorithmNames{
-    {{{AlgorithmKind::kPpo, "ppo"}, {AlgorithmKind::kSac, "sac"}, {AlgorithmKind::kDsac, "dsac"}}}};
 
 struct SacConfig {
   double actor_learning_rate = 1e-4;

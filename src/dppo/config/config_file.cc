@@ -334,6 +334,23 @@ void validate(const TrainConfig& config) {
   validate_task_configs(config);
 }
 
+namespace {
+
+// " (one of: a, b)" for a key with choices its doc does not all name already
+std::string choices_note(const Field& f) {
+  const bool named = std::all_of(f.choices.begin(), f.choices.end(), [&](const std::string& c) {
+    return f.doc.find(c) != std::string::npos;
+  });
+  if (named) return "";
+  std::string note = " (one of: ";
+  for (size_t i = 0; i < f.choices.size(); ++i) {
+    note += (i ? ", " : "") + (f.choices[i].empty() ? std::string("''") : f.choices[i]);
+  }
+  return note + ")";
+}
+
+}  // namespace
+
 std::string to_toml(const TrainConfig& config, TomlSections sections) {
   TrainConfig copy = config;
   std::ostringstream out;
@@ -350,7 +367,8 @@ std::string to_toml(const TrainConfig& config, TomlSections sections) {
     const std::string table = dot == std::string::npos ? "" : f.key.substr(0, dot);
     if (unused(table)) continue;
     if (table != section) out << "\n[" << table << "]\n", section = table;
-    out << "# " << f.doc << "\n" << f.key.substr(dot == std::string::npos ? 0 : dot + 1) << " = ";
+    out << "# " << f.doc << choices_note(f) << "\n"
+        << f.key.substr(dot == std::string::npos ? 0 : dot + 1) << " = ";
     format_value(out, f.ref);
     out << "\n";
   }

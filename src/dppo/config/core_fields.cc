@@ -1,9 +1,25 @@
 // The keys of the core sections (task, seed, algorithm, env, risk, policy, critic, ppo, sac,
 // runner); each
 // task declares its own keys in its folder.
+#include <sstream>
+
 #include "dppo/config/config_file.h"
+#include "dppo/risk/distortion.h"
 
 namespace dppo {
+
+namespace {
+
+// the metric's sign convention and ranges (risk/distortion.cc's table), where beta_range is set
+std::string beta_help(RiskMetric metric) {
+  const auto& info = risk_metric_info(metric);
+  std::ostringstream help;
+  help << info.sign_convention << "; valid [" << info.valid.min << ", " << info.valid.max
+       << "], default [" << info.training.min << ", " << info.training.max << "]";
+  return help.str();
+}
+
+}  // namespace
 
 std::vector<Field> core_fields(TrainConfig& c) {
   return {
@@ -17,7 +33,8 @@ std::vector<Field> core_fields(TrainConfig& c) {
       choice_field("risk.metric", &c.risk.metric, kRiskMetricNames,
                    "risk metric applied to the value distribution in GAE"),
       {"risk.beta_range", &c.risk.beta_range,
-       "[min, max] of the beta sampled per env; [] = the metric's default"},
+       "[min, max] of the beta sampled per env; [] = the metric's default; " +
+           beta_help(c.risk.metric)},
       {"policy.actor_hidden", &c.policy.actor_hidden, "actor MLP hidden sizes", 1, 1 << 16},
       {"policy.critic_hidden", &c.policy.critic_hidden, "critic MLP hidden sizes", 1, 1 << 16},
       {"policy.activation",

@@ -12,6 +12,17 @@ struct TaskSection {
   void (*validate)(const TrainConfig&);
 };
 
+// A reward-shaping baseline's reward depends on beta: its critic must see beta (a check across
+// two sections, so it is the assembly's).
+void validate_shaping_critic(const RewardsConfig& rewards, const PolicyConfig& policy) {
+  if (rewards.shaping != RewardShaping::kNone && !policy.critic_sees_beta) {
+    throw ConfigError(
+        "config: key 'policy.critic_sees_beta': must be true with locomotion.rewards.shaping = " +
+        std::string(kRewardShapingNames.name(rewards.shaping)) +
+        ": the shaped reward depends on beta, so the value the critic predicts does too");
+  }
+}
+
 const std::vector<TaskSection>& sections() {
   static const std::vector<TaskSection> list = {
       {"risky_bridge", [](TrainConfig& c) { return risky_bridge_fields(c.risky_bridge); },

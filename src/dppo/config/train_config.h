@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string>
 
+#include "dppo/algo/algorithm_kind.h"
+#include "dppo/algo/critic_config.h"
 #include "dppo/algo/ppo_config.h"
 #include "dppo/algo/sac_config.h"
 #include "dppo/nn/policy_config.h"

@@ -8,11 +8,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dppo/checkpoint/env_tensors.h"
 #include "dppo/config/make_algorithm.h"
 #include "dppo/config/task_registry.h"
 #include "dppo/eval/risk_sweep.h"
 #include "dppo/risk/distortion.h"
-#include "dppo/runner/env_tensors.h"
 #include "dppo/util/json.h"
 
 namespace dppo {

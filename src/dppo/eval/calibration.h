@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "dppo/checkpoint/checkpoint.h"
 #include "dppo/eval/cells.h"
-#include "dppo/runner/checkpoint.h"
 
 namespace dppo {
 

@@ -6,8 +6,8 @@
 #include <optional>
 #include <sstream>
 
-#include "dppo/eval/route_driver.h"
-#include "dppo/runner/checkpoint.h"
+#include "dppo/checkpoint/checkpoint.h"
+#include "dppo/play/route_driver.h"
 #include "dppo/util/json.h"
 
 namespace dppo {

@@ -9,9 +9,9 @@
 #include <optional>
 #include <sstream>
 
+#include "dppo/checkpoint/env_tensors.h"
 #include "dppo/config/task_registry.h"
-#include "dppo/runner/env_tensors.h"
-#include "dppo/runner/metrics_log.h"
+#include "dppo/env/episode_summary.h"
 #include "dppo/util/json.h"
 
 namespace dppo {
@@ -119,25 +119,6 @@ double RiskSweepRow::task_metric(const std::string& name) const {
     if (key == name) return value;
   }
   return std::nan("");
-}
-
-std::string algorithm_name(const TrainConfig& config) {
-  if (const auto shaping = reward_shaping(config)) return shaping->name;
-  const std::string metric = to_string(config.risk.metric);
-  switch (config.algorithm) {
-    case AlgorithmKind::kSac:
-      return "sac";
-    case AlgorithmKind::kDsac:
-      return "dsac-" + metric;
-    case AlgorithmKind::kPpo:
-      break;
-  }
-  return config.critic.distributional() ? "dppo-" + metric : "ppo";
-}
-
-std::vector<double> default_sweep_betas(const TrainConfig& config) {
-  if (const auto shaping = reward_shaping(config)) return shaping->sweep_betas;
-  return risk_metric_info(config.risk.metric).sweep_betas;
 }
 
 std::vector<RiskSweepRow> risk_sweep(LoadedPolicy& loaded, const std::vector<double>& betas,

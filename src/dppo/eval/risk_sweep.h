@@ -7,8 +7,9 @@
 #include <utility>
 #include <vector>
 
+#include "dppo/checkpoint/checkpoint.h"
+#include "dppo/config/method.h"
 #include "dppo/eval/cells.h"
-#include "dppo/runner/checkpoint.h"
 
 namespace dppo {
 
@@ -30,14 +31,6 @@ struct RiskSweepRow {
 
   double task_metric(const std::string& name) const;  // NaN where the task has none
 };
-
-// Name of the method of a config: ppo1 / ppo2 for the reward-shaping baselines, "ppo" for the
-// expected critic, else "dppo-<metric>".
-std::string algorithm_name(const TrainConfig& config);
-// The betas the paper reports for a method: its risk metric's (wang {-1.5, -0.5, 0, 0.5, 1.5},
-// cvar {0.1, 0.5, 1}) or its reward-shaping baseline's (ppo1 {0, 0.5, 1, 1.5, 2}, ppo2 {-0.25,
-// -0.125, 0, 0.125, 0.25}).
-std::vector<double> default_sweep_betas(const TrainConfig& config);
 
 // The seed of the evaluation episodes of `dppo eval` and of `dppo train --eval-episodes`: one
 // protocol, so that a checkpoint gets one table.

@@ -4,8 +4,8 @@
 
 #include <stdexcept>
 
+#include "dppo/config/method.h"
 #include "dppo/config/task_registry.h"
-#include "dppo/eval/risk_sweep.h"
 #include "dppo/util/json.h"
 
 namespace dppo {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "dppo/runner/checkpoint.h"
+#include "dppo/checkpoint/checkpoint.h"
 
 namespace dppo {
 

@@ -41,6 +41,20 @@ const RiskMetricInfo& risk_metric_info(RiskMetric metric) {
        0.5,
        {0.1, 0.5, 1.0},
        "var: beta in (0, 1] is the quantile level, smaller = more averse"},
+      // eta below about 0.28 makes w_eta non-monotone (no inverse)
+      {RiskMetric::kCpw,
+       {0.5, 1.0},
+       {0.3, 1.5},
+       1.0,
+       {0.5, 0.71, 1.0},
+       "cpw: beta is IQN's eta (0.71 its default), 1 = neutral, beta < 1 weights the middle "
+       "quantiles more and both tails less"},
+      {RiskMetric::kPow,
+       {-2.0, 2.0},
+       {-50.0, 50.0},
+       0.0,
+       {-2.0, -1.0, 0.0, 1.0, 2.0},
+       "pow: beta < 0 = risk-averse, beta > 0 = risk-seeking, 0 = neutral (IQN's eta)"},
   };
   for (const auto& row : table) {
     if (row.metric == metric) return row;
@@ -100,6 +114,27 @@ double normal_quantile(double p) {
   return x - e / density;
 }
 
+double tversky_kahneman(double eta, double tau) {
+  const double a = std::pow(tau, eta);
+  return a / std::pow(a + std::pow(1.0 - tau, eta), 1.0 / eta);
+}
+
+namespace {
+
+// w_eta^-1(u) by bisection: w is increasing for eta in the valid range, and 64 halvings of [0, 1]
+// are below double's resolution
+double inverse_tversky_kahneman(double eta, double u) {
+  if (u <= 0.0 || u >= 1.0) return u;
+  double low = 0.0, high = 1.0;
+  for (int i = 0; i < 64; ++i) {
+    const double mid = 0.5 * (low + high);
+    (tversky_kahneman(eta, mid) < u ? low : high) = mid;
+  }
+  return 0.5 * (low + high);
+}
+
+}  // namespace
+
 double distort(RiskMetric metric, double beta, double tau) {
   tau = std::clamp(tau, 0.0, 1.0);
   switch (metric) {
@@ -112,6 +147,10 @@ double distort(RiskMetric metric, double beta, double tau) {
       return std::min(tau / beta, 1.0);
     case RiskMetric::kVar:
       return tau >= beta ? 1.0 : 0.0;
+    case RiskMetric::kCpw:
+      return inverse_tversky_kahneman(beta, tau);
+    case RiskMetric::kPow:
+      return beta >= 0 ? std::pow(tau, 1.0 + beta) : 1.0 - std::pow(1.0 - tau, 1.0 - beta);
   }
   return tau;
 }

@@ -20,12 +20,20 @@ enum class RiskMetric {
   kWang,     // g(tau) = Phi(Phi^-1(tau) + beta); beta > 0 averse, beta < 0 seeking, 0 neutral
   kCvar,     // g(tau) = min(tau / beta, 1); beta in (0, 1], 1 neutral, small beta averse
   kVar,      // g(tau) = 1{tau >= beta}: the beta-quantile (value at risk); beta in (0, 1]
+  // Dabney et al. 2018 (IQN) distort the fraction a quantile is read at, Z(b(tau)) for uniform
+  // tau; as a distortion of the CDF that is g = b^-1, so that the value is IQN's E Z(b(tau)).
+  kCpw,  // b = Tversky-Kahneman's w_eta(tau) = tau^eta / (tau^eta + (1 - tau)^eta)^(1 / eta),
+         // beta = eta in [0.3, 1.5], 1 neutral; g = w^-1 has no closed form (bisection)
+  kPow,  // b = tau^(1 / (1 + beta)) for beta >= 0, 1 - (1 - tau)^(1 / (1 - beta)) below:
+         // g = tau^(1 + beta) (seeking), 1 - (1 - tau)^(1 - beta) (beta < 0 averse)
 };
 
-inline constexpr EnumNames<RiskMetric, 4> kRiskMetricNames{{{{RiskMetric::kNeutral, "neutral"},
+inline constexpr EnumNames<RiskMetric, 6> kRiskMetricNames{{{{RiskMetric::kNeutral, "neutral"},
                                                              {RiskMetric::kWang, "wang"},
                                                              {RiskMetric::kCvar, "cvar"},
-                                                             {RiskMetric::kVar, "var"}}}};
+                                                             {RiskMetric::kVar, "var"},
+                                                             {RiskMetric::kCpw, "cpw"},
+                                                             {RiskMetric::kPow, "pow"}}}};
 
 struct BetaRange {
   double min;
@@ -57,6 +65,9 @@ inline std::string sign_convention(RiskMetric m) { return risk_metric_info(m).si
 // paper: such betas give "stable but more risk-averse or affine behavior"). Throws
 // std::invalid_argument naming the beta, the range and the sign convention.
 void check_policy_beta(RiskMetric metric, BetaRange trained, double beta, bool allow_extrapolation);
+
+// Tversky and Kahneman's probability weighting w_eta(tau), the fraction CPW reads a quantile at.
+double tversky_kahneman(double eta, double tau);
 
 // g_beta(tau) for tau in [0, 1].
 double distort(RiskMetric metric, double beta, double tau);

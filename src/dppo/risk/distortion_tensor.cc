@@ -16,6 +16,22 @@ namespace dppo {
 
 namespace {
 
+// w_eta^-1(u) elementwise (distortion.cc's bisection, on every row at once); u [1, n + 1], eta
+// [B, 1] -> [B, n + 1], exactly 0 and 1 at u = 0 and 1
+torch::Tensor inverse_tversky_kahneman(const torch::Tensor& u, const torch::Tensor& eta) {
+  const auto target = u.expand({eta.size(0), u.size(1)});
+  auto low = torch::zeros_like(target), high = torch::ones_like(target);
+  for (int i = 0; i < 64; ++i) {
+    const auto mid = 0.5 * (low + high);
+    const auto a = mid.pow(eta);
+    const auto below = a / (a + (1.0 - mid).pow(eta)).pow(1.0 / eta) < target;
+    low = torch::where(below, mid, low);
+    high = torch::where(below, high, mid);
+  }
+  const auto inside = 0.5 * (low + high);
+  return torch::where(target <= 0.0, target, torch::where(target >= 1.0, target, inside));
+}
+
 // g_beta(tau) elementwise; tau [1, n + 1], beta [B, 1] -> [B, n + 1]
 torch::Tensor distort_fractions(RiskMetric metric, const torch::Tensor& tau,
                                 const torch::Tensor& beta) {
@@ -31,6 +47,10 @@ torch::Tensor distort_fractions(RiskMetric metric, const torch::Tensor& tau,
       return torch::clamp_max(tau / beta, 1.0);
     case RiskMetric::kVar:
       return (tau >= beta).to(torch::kFloat64);
+    case RiskMetric::kCpw:
+      return inverse_tversky_kahneman(tau, beta);
+    case RiskMetric::kPow:
+      return torch::where(beta >= 0, tau.pow(1.0 + beta), 1.0 - (1.0 - tau).pow(1.0 - beta));
   }
   return tau;
 }

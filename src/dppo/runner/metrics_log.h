@@ -1,4 +1,4 @@
-// Per-iteration metrics as JSON lines, and summaries of finished episodes.
+// Per-iteration metrics as JSON lines, and the recent episodes a training curve averages.
 #pragma once
 
 #include <deque>
@@ -38,15 +38,6 @@ class MetricsLog {
 // Rewrites the log at `path` (atomically) without the rows of iterations after `iteration` and
 // without a torn last line; a missing file is left missing.
 void keep_rows_through(const std::filesystem::path& path, int64_t iteration);
-
-struct EpisodeSummary {
-  int64_t episodes = 0;
-  double mean_return = 0;
-  double mean_length = 0;
-  double termination_rate = 0;
-  std::vector<double> metrics;  // means of the task's episode metrics
-};
-EpisodeSummary summarize(const std::vector<EpisodeRecord>& episodes, size_t num_metrics);
 
 // The returns and lengths of the last `capacity` finished episodes (rsl_rl logs its mean reward
 // over the last 100): a training curve that does not swing with which episodes end in one

@@ -9,12 +9,13 @@
 #include <span>
 #include <vector>
 
+#include "dppo/checkpoint/checkpoint.h"
+#include "dppo/checkpoint/env_tensors.h"
 #include "dppo/config/config_file.h"
 #include "dppo/config/make_algorithm.h"
 #include "dppo/config/task_registry.h"
 #include "dppo/distributed/data_parallel.h"
-#include "dppo/runner/checkpoint.h"
-#include "dppo/runner/env_tensors.h"
+#include "dppo/env/episode_summary.h"
 #include "dppo/runner/metrics_log.h"
 #include "dppo/runner/run_lock.h"
 #include "dppo/runner/tensorboard_writer.h"

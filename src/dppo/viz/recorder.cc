@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "dppo/eval/route_driver.h"
-#include "dppo/eval/timeline.h"
+#include "dppo/play/route_driver.h"
+#include "dppo/play/timeline.h"
 #include "dppo/viz/headless_gl.h"
 #include "dppo/viz/renderer.h"
 #include "dppo/viz/video_writer.h"

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "dppo/eval/play_session.h"
+#include "dppo/play/play_session.h"
 
 namespace dppo::viz {
 

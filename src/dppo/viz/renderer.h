@@ -10,8 +10,8 @@
 #include <memory>
 #include <vector>
 
-#include "dppo/eval/play_session.h"
-#include "dppo/eval/teleop.h"
+#include "dppo/play/play_session.h"
+#include "dppo/play/teleop.h"
 
 namespace dppo::viz {
 

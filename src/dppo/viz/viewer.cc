@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "dppo/eval/route_driver.h"
-#include "dppo/eval/timeline.h"
+#include "dppo/play/route_driver.h"
+#include "dppo/play/timeline.h"
 #include "dppo/viz/renderer.h"
 
 namespace dppo::viz {

@@ -3,14 +3,14 @@
 
 #include <string>
 
-#include "dppo/eval/play_session.h"
+#include "dppo/play/play_session.h"
 
 namespace dppo::viz {
 
 struct PlayOptions {
   ViewOptions view;
   double quit_after = 0;  // s of simulated time after which the window closes (0: never)
-  std::string timeline;   // a timeline file (eval/timeline.h) applied as simulated time passes
+  std::string timeline;   // a timeline file (play/timeline.h) applied as simulated time passes
 };
 
 // Runs until the window closes; throws std::runtime_error when no window can be opened.

@@ -208,13 +208,4 @@ void validate_locomotion(const LocomotionConfig& c) {
   }
 }
 
-void validate_shaping_critic(const RewardsConfig& rewards, const PolicyConfig& policy) {
-  if (rewards.shaping != RewardShaping::kNone && !policy.critic_sees_beta) {
-    throw ConfigError(
-        "config: key 'policy.critic_sees_beta': must be true with locomotion.rewards.shaping = " +
-        std::string(kRewardShapingNames.name(rewards.shaping)) +
-        ": the shaped reward depends on beta, so the value the critic predicts does too");
-  }
-}
-
 }  // namespace dppo

@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "dppo/nn/policy_config.h"
 #include "dppo/util/field.h"
 
 namespace dppo {
@@ -175,7 +174,5 @@ struct LocomotionConfig {
 // The keys "locomotion.*" and the checks across them (throw ConfigError naming the key).
 std::vector<Field> locomotion_fields(LocomotionConfig& c);
 void validate_locomotion(const LocomotionConfig& c);
-// A reward-shaping baseline's reward depends on beta: its critic must see beta.
-void validate_shaping_critic(const RewardsConfig& rewards, const PolicyConfig& policy);
 
 }  // namespace dppo

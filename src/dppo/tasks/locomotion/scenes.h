@@ -19,7 +19,7 @@ struct PlayScene {
 };
 
 // The obstacle course's sections along +x (m), shared by its height field and the routes of its
-// measured protocol (eval/obstacle_course.h).
+// measured protocol (eval/quadruped/obstacle_course.h).
 struct CourseLayout {
   static constexpr double kStartX = 1.5;  // the scene's start, on the start platform
   static constexpr double kPlatformHeight = 0.75, kStairsStart = 3.0, kStairsEnd = 4.5;
