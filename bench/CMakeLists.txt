@@ -34,6 +34,11 @@ if(BUILD_TESTING)
   add_test(NAME Bench.RuntimeBenchTimesEveryKernelItRuns COMMAND runtime_bench)
   set_tests_properties(Bench.RuntimeBenchTimesEveryKernelItRuns PROPERTIES
                        PASS_REGULAR_EXPRESSION "portable +median +[0-9.]+ us")
+  # a file of another format version is refused with the runtime's own error, not a crash
+  add_test(NAME Bench.RuntimeBenchRefusesAnotherFormatVersion
+           COMMAND /bin/sh -c "printf 'DPPOPOL\\000\\143\\000\\000\\000' > planted_v99.bin && $<TARGET_FILE:runtime_bench> planted_v99.bin")
+  set_tests_properties(Bench.RuntimeBenchRefusesAnotherFormatVersion PROPERTIES
+                       PASS_REGULAR_EXPRESSION "error: planted_v99.bin: unsupported runtime policy version 99")
   add_test(NAME Bench.PhysicsBenchRunsTheReference
            COMMAND physics_bench --envs 4 --steps 2 --threads 1 --only reference)
   set_tests_properties(Bench.PhysicsBenchRunsTheReference PROPERTIES

@@ -3,7 +3,7 @@
 // references timed the same way that no kernel can beat: reading the weights' bytes once
 // (the memory floor of the median) and arithmetic on registers alone for about as long as an
 // action (what the machine's interrupts and the hypervisor add to the tail).
-//   taskset -c 1 build/bench/runtime_bench
+//   taskset -c 1 build/bench/runtime_bench [POLICY.bin]   (an export; default: random weights)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -107,21 +107,32 @@ void time_references(size_t floats, int steps) {
   });
 }
 
-}  // namespace
-
-int main() {
+// A random policy of the rough task's widths, or the runtime file named on the command line.
+int run(int argc, char** argv) {
   using dppo::runtime::Kernel;
   const std::vector<uint32_t> widths = {236, 512, 256, 128, 12};
-  auto policy = random_policy(widths);
-  std::printf(
-      "runtime act() [236 -> 512 -> 256 -> 128 -> 12], ELU, 19,000 timed calls per kernel\n");
+  auto policy = argc > 1 ? dppo::runtime::Policy::load(argv[1]) : random_policy(widths);
+  const size_t weights = argc > 1 ? std::filesystem::file_size(argv[1]) / 4 : layer_floats(widths);
+  std::printf("runtime act() [%s: %u inputs + beta -> %u actions], 19,000 timed calls per kernel\n",
+              argc > 1 ? argv[1] : "236 -> 512 -> 256 -> 128 -> 12, ELU", policy.num_inputs(),
+              policy.num_actions());
   const std::pair<Kernel, const char*> kernels[] = {
       {Kernel::kPortable, "portable"}, {Kernel::kAvx2, "avx2"}, {Kernel::kAvx512, "avx512"}};
   for (const auto& [kernel, name] : kernels) {
     if (dppo::runtime::cpu_runs(kernel)) time_kernel(policy, kernel, name);
   }
-  const size_t weights = layer_floats(widths);
   std::printf("references (%.2f MB of weights):\n", 4e-6 * weights);
   time_references(weights, 6000);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "runtime_bench: error: %s\n", e.what());
+    return 1;
+  }
 }

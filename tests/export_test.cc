@@ -82,7 +82,8 @@ void expect_close(const torch::Tensor& a, const torch::Tensor& b, const std::str
   EXPECT_LT(error, 1e-5) << what << ": max abs difference " << error;
 }
 
-// Runs an evaluator program on the inputs (format of tests/support/onnx_eval.js), returns its outputs.
+// Runs an evaluator program on the inputs (format of tests/support/onnx_eval.js), returns its
+// outputs.
 std::map<std::string, torch::Tensor> run_evaluator(const std::string& program,
                                                    const fs::path& model, const Inputs& in) {
   const auto input = temp_dir() / "onnx_in.txt", output = temp_dir() / "onnx_out.txt";
@@ -161,8 +162,8 @@ TEST_P(ExportParity, LibTorchTorchScriptOnnxAndRuntimeAgree) {
                "torchscript quantiles");
 
   // TorchScript in Python
-  const auto python =
-      run_evaluator("/usr/bin/python3 " DPPO_SOURCE_DIR "/tests/support/torchscript_eval.py", ts, in);
+  const auto python = run_evaluator(
+      "/usr/bin/python3 " DPPO_SOURCE_DIR "/tests/support/torchscript_eval.py", ts, in);
   ASSERT_TRUE(python.count("action") && python.count("quantiles"));
   expect_close(python.at("action"), reference, "python torchscript action");
   expect_close(python.at("quantiles"), reference_quantiles, "python torchscript quantiles");

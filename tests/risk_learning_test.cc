@@ -7,8 +7,8 @@
 
 #include <filesystem>
 
-#include "support/cli_run.h"
 #include "dppo/eval/risk_sweep.h"
+#include "support/cli_run.h"
 
 namespace dppo {
 namespace {

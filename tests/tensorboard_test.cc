@@ -1,6 +1,6 @@
 // TensorBoard event files: the checksum against CRC-32C's published check value, rsl_rl's tags,
-// and a real training run read back by an independent reader (tests/support/read_tfevents.py: protoc's
-// Python classes, its own framing and CRC-32C checks).
+// and a real training run read back by an independent reader (tests/support/read_tfevents.py:
+// protoc's Python classes, its own framing and CRC-32C checks).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,9 +10,9 @@
 #include <set>
 #include <sstream>
 
-#include "support/cli_run.h"
 #include "dppo/runner/tensorboard_writer.h"
 #include "dppo/util/json.h"
+#include "support/cli_run.h"
 
 namespace dppo {
 namespace {
@@ -40,8 +40,9 @@ TEST(TensorBoard, TagsFollowRslRl) {
 // (tag, step) -> value of every scalar the reader found; fails the test if it cannot read them
 // or finds an iteration's scalar twice
 std::map<std::pair<std::string, int64_t>, double> read_events(const fs::path& dir, int* files) {
-  const auto r = testing::run_shell("/usr/bin/python3 " DPPO_SOURCE_DIR "/tests/support/read_tfevents.py " +
-                                    dir.string() + " 2>/dev/null");
+  const auto r =
+      testing::run_shell("/usr/bin/python3 " DPPO_SOURCE_DIR "/tests/support/read_tfevents.py " +
+                         dir.string() + " 2>/dev/null");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   std::map<std::pair<std::string, int64_t>, double> values;
   std::set<std::string> names;

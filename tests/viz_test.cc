@@ -8,12 +8,12 @@
 #include <filesystem>
 #include <fstream>
 
-#include "support/cli_run.h"
 #include "dppo/checkpoint/checkpoint.h"
 #include "dppo/config/config_file.h"
 #include "dppo/play/timeline.h"
 #include "dppo/viz/headless_gl.h"
 #include "dppo/viz/renderer.h"
+#include "support/cli_run.h"
 #include "support/test_policies.h"
 
 namespace dppo::viz {

@@ -7,6 +7,7 @@ import pytest
 import torch
 
 import dppo
+from conftest import run_dppo
 
 Phi = NormalDist()
 
@@ -22,6 +23,18 @@ def test_wang_weights_are_the_closed_form():
     # the sign convention: beta > 0 puts more weight on the low quantiles (averse)
     assert w[0] > 1 / n > w[-1]
     assert "averse" in dppo.sign_convention(dppo.RiskMetric.wang)
+
+
+def test_every_config_metric_is_a_member_and_pow_weights_are_the_closed_form():
+    doc = next(line for line in run_dppo("config").stdout.splitlines()
+               if line.startswith("# risk metric"))
+    names = doc.split("(one of: ", 1)[1].rstrip(")").split(", ")
+    assert sorted(names) == sorted(dppo.RiskMetric.__members__)
+    u = torch.arange(9, dtype=torch.float64) / 8
+    w = dppo.distortion_weights(dppo.RiskMetric.pow, torch.tensor([-2.0]), 8)[0]
+    torch.testing.assert_close(w, (1 - (1 - u[1:]) ** 3) - (1 - (1 - u[:-1]) ** 3), rtol=0,
+                               atol=1e-12)
+    assert "averse" in dppo.sign_convention(dppo.RiskMetric.pow)
 
 
 def test_cvar_value_is_the_mean_of_the_lower_tail():

@@ -50,4 +50,28 @@ inline std::string read_text(const std::filesystem::path& path) {
   return text.str();
 }
 
+inline int count_lines(const std::filesystem::path& path) {
+  std::ifstream file(path);
+  int n = 0;
+  for (std::string line; std::getline(file, line);) ++n;
+  return n;
+}
+
+// the smallest risky_bridge run that trains and evaluates in a second
+inline const std::string kTiny =
+    "--task risky_bridge --threads 1 --set env.num_envs=16 --set runner.steps_per_env=8 "
+    "--set critic.num_quantiles=8 --set policy.actor_hidden=[16] --set policy.critic_hidden=[16] ";
+
+// Short names for the end-to-end tests of the command (cli_test.cc, cli_inputs_test.cc).
+namespace cli {
+using Result = CliResult;
+inline Result run(const std::string& args) { return run_cli(args); }
+inline std::filesystem::path fresh_dir(const std::string& name) {
+  return fresh_temp_dir("dppo_cli_" + name);
+}
+inline std::string read(const std::filesystem::path& path) { return read_text(path); }
+using testing::count_lines;
+using testing::kTiny;
+}  // namespace cli
+
 }  // namespace dppo::testing
