@@ -17,6 +17,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import figures  # noqa: E402
 import navigation  # noqa: E402
+import trials  # noqa: E402
 from inputs import by_group, discover, mean_and_band  # noqa: E402
 
 
@@ -139,12 +140,12 @@ def main():
         ("critic_in_training.png", "The critic's calibration during training",
          lambda p: figures.critic_in_training(runs, p)),
         ("risk_sweep.png", "Risk sweep", lambda p: figures.risk_sweep(tables, p)),
-        ("step_up.png", "Step-up height sweep", lambda p: figures.step_up(tables, p)),
+        ("step_up.png", "Step-up height sweep", lambda p: trials.step_up(tables, p)),
         ("step_approach.png", "The critic before the step",
-         lambda p: figures.step_approach(tables, p)),
+         lambda p: trials.step_approach(tables, p)),
         ("critic_probes.png", "The critic at the step against what followed",
-         lambda p: figures.critic_probes(tables, p)),
-        ("course.png", "Obstacle course", lambda p: figures.course(tables, p)),
+         lambda p: trials.critic_probes(tables, p)),
+        ("course.png", "Obstacle course", lambda p: trials.course(tables, p)),
         ("navigation.png", "Navigation: beta along the route",
          lambda p: navigation.navigation(tables, p)),
         ("calibration.png", "Calibration", lambda p: figures.calibration(tables, p)),

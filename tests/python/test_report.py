@@ -54,7 +54,7 @@ def test_the_kept_layout_names_runs_and_tables_by_method_and_seed(tmp_path):
 def test_a_step_up_cell_without_an_approach_reading_is_left_out_of_the_figure(tmp_path):
     """Every robot of one beta stopped short of the point where the critic is read: that beta's
     CDF is missing at that height, the figure is still drawn."""
-    import figures as report_figures
+    import trials as report_figures
     approach = {"trials": 40, "quantiles": [1.0, 2.0, 3.0], "mean": 2.0, "risk_value": 1.8}
     rows = [dict({"step_height": h, "beta": b, "trials": 40, "refusal": 0.5, "failure": 0.5,
                   "success": 0.0, "fell": 0.0}, **({} if (h, b) == (0.41, 0.0) else
