@@ -50,9 +50,15 @@ def grid(count, width=4.2, height=3.0):
     return fig, flat[:count]
 
 
+def legend(ax, **options):
+    """ax's legend, when something on it has a label"""
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(**options)
+
+
 def save(fig, axes, path, legend_size, dpi):
     if axes and legend_size:
-        axes[0].legend(fontsize=legend_size)
+        legend(axes[0], fontsize=legend_size)
     fig.tight_layout()
     fig.savefig(path, dpi=dpi)
     plt.close(fig)
@@ -244,7 +250,7 @@ def calibration(tables, path):
         ax.set_xlabel("quantile level tau")
         ax.set_ylabel("share of returns below the quantile")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+        legend(ax, fontsize=7)
     save(fig, None, path, 0, 90)
     return ("Calibration: the share of realised discounted returns below each predicted quantile "
             "against its level; a calibrated critic lies on the diagonal. Calibration error "
