@@ -42,9 +42,7 @@ fs::path fresh_dir(const std::string& name) {
 
 std::string read(const fs::path& p) { return testing::read_text(p); }
 
-const std::string kTiny =
-    "--task risky_bridge --threads 1 --set env.num_envs=16 --set runner.steps_per_env=8 "
-    "--set critic.num_quantiles=8 --set policy.actor_hidden=[16] --set policy.critic_hidden=[16] ";
+using testing::kTiny;
 
 std::string train(const std::string& args) { return std::string(DPPO_CLI) + " train " + args; }
 

@@ -62,11 +62,8 @@ std::map<std::pair<std::string, int64_t>, double> read_events(const fs::path& di
 TEST(TensorBoard, AnIndependentReaderReadsBackEveryScalarOfATrainingRun) {
   const fs::path dir = fs::temp_directory_path() / "dppo_tensorboard_run";
   fs::remove_all(dir);
-  const std::string tiny =
-      "--task risky_bridge --threads 1 --set env.num_envs=16 --set runner.steps_per_env=8 "
-      "--set critic.num_quantiles=8 --set policy.actor_hidden=[16] "
-      "--set policy.critic_hidden=[16] ";
-  auto r = testing::run_cli("train " + tiny + "--set runner.iterations=3 --out " + dir.string());
+  auto r = testing::run_cli("train " + testing::kTiny + "--set runner.iterations=3 --out " +
+                            dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   fs::copy_file(dir / "latest.pt", dir.parent_path() / "dppo_tensorboard_it3.pt",
                 fs::copy_options::overwrite_existing);
