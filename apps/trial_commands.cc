@@ -31,9 +31,8 @@ int run_cells(Options options, const std::string& checkpoint, const std::string&
   return keep_rows(*count, format(rows), to_json(rows), out);
 }
 
-// The options both commands share, written into `betas`, `trials`, `speed`, `seed` and `out`.
-template <typename Options>
-void add_trial_options(CLI::App& command, Options& options, std::string& out) {
+// The options both commands share (TrialOptions), and `out`.
+void add_trial_options(CLI::App& command, TrialOptions& options, std::string& out) {
   command
       .add_option("--betas", options.betas,
                   "comma-separated betas (default: the metric's, e.g. wang -1.5,-0.5,0,0.5,1.5)")

@@ -4,7 +4,10 @@
 # and machines. Every stage continues where the last session stopped and is skipped when done:
 #   experiments/anymal_c.sh train   the runs in order: rough DPPO-Wang seed 1 to 1500 iterations
 #                                   (legged_gym's rough budget), seed 2 to 300 (experiment B's),
-#                                   flat DPPO-Wang and PPO seed 1 (experiment A's row)
+#                                   flat DPPO-Wang and PPO seed 1 (experiment A's row), then
+#                                   the training variants: rough seed 1 fine-tuned under
+#                                   configs/anymal_c/NAME.toml (armature, armature_fall5) to
+#                                   VARIANT_ITERATIONS (default 1750: 250 past the start)
 #   experiments/anymal_c.sh save    keep every run in results/anymal_c/ (latest checkpoint,
 #                                   config, every 10th metrics row)
 #   experiments/anymal_c.sh eval    the step-up at 27 / 41 cm and the obstacle course inside the
@@ -30,6 +33,10 @@ stages=(
   "flat dppo_wang 1 0"
   "flat ppo 1 0"
 )
+# the training variants (configs/anymal_c/NAME.toml), each a fine-tune of rough seed 1
+variants=(armature armature_fall5)
+variant_start=1500  # rough seed 1's last iteration: a variant's own rows come after it
+variant_iterations="${VARIANT_ITERATIONS:-1750}"
 
 # train_stage TERRAIN METHOD SEED ITERATIONS (0: the recipe's own)
 train_stage() {
@@ -49,6 +56,28 @@ train_stage() {
       --threads "$threads"
   fi
   keep_run "$run" "$keep"
+}
+
+# trained RUN ITERATIONS: RUN's metrics reach ITERATIONS
+trained() {
+  [ -f "$1/latest.pt" ] && [ "$(last_iteration "$1/metrics.jsonl")" -ge "$2" ]
+}
+
+# train_variant NAME: rough seed 1 fine-tuned under configs/anymal_c/NAME.toml (a fresh
+# optimiser), or continued where it stopped
+train_variant() {
+  local run="$runs/rough/$1/seed1" keep="$kept/rough/$1/seed1"
+  restore_run "$run" "$keep"
+  trained "$run" "$variant_iterations" && return 0
+  if [ -f "$run/latest.pt" ]; then
+    $dppo train --resume --out "$run" --threads "$threads" \
+      --set runner.iterations="$variant_iterations"
+  else
+    $dppo train --start-from "$kept/rough/dppo_wang/seed1/latest.pt" \
+      --config "configs/anymal_c/$1.toml" --set runner.iterations="$variant_iterations" \
+      --out "$run" --threads "$threads"
+  fi
+  keep_run "$run" "$keep" "$variant_start"
 }
 
 # eval_run TERRAIN METHOD SEED: the tables of a kept run, each unless newer than its checkpoint
@@ -87,6 +116,10 @@ case "$action" in
       # shellcheck disable=SC2086
       train_stage $stage
     done
+    # VARIANTS (default all) picks some, e.g. to train them side by side
+    for name in ${VARIANTS:-${variants[@]}}; do
+      train_variant "$name"
+    done
     ;;
   save)
     for stage in "${stages[@]}"; do
@@ -94,11 +127,18 @@ case "$action" in
       run="$runs/$terrain/$method/seed$seed"
       [ -f "$run/latest.pt" ] && keep_run "$run" "$kept/$terrain/$method/seed$seed"
     done
+    for name in "${variants[@]}"; do
+      run="$runs/rough/$name/seed1"
+      [ -f "$run/latest.pt" ] && keep_run "$run" "$kept/rough/$name/seed1" "$variant_start"
+    done
     ;;
   eval)
     for stage in "${stages[@]}"; do
       read -r terrain method seed _ <<< "$stage"
       eval_run "$terrain" "$method" "$seed"
+    done
+    for name in "${variants[@]}"; do
+      trained "$kept/rough/$name/seed1" "$variant_iterations" && eval_run rough "$name" 1
     done
     ;;
   *)

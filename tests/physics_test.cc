@@ -1,6 +1,6 @@
 // locomotion.physics: the keys reach every model of the batch (the nominal one and the
-// randomised copies), the defaults are the model file's, and a pyramidal batch steps without
-// running out of constraint rows.
+// randomised copies), the defaults are the model file's (the joints' armature too), and a
+// pyramidal batch steps without running out of constraint rows.
 #include <gtest/gtest.h>
 
 #include "dppo/config/config_file.h"
@@ -34,6 +34,35 @@ TEST(LocomotionPhysics, DefaultsAreTheModelFiles) {
   EXPECT_EQ(m->opt.impratio, 100);
   EXPECT_EQ(m->njmax, 150);
   for (int g = 0; g < m->ngeom; ++g) EXPECT_EQ(m->geom_condim[g], 3) << g;
+}
+
+// the armature of the 12 leg joints and of the base's 6 free dofs
+std::pair<std::vector<double>, std::vector<double>> armature(const mjModel* m) {
+  std::vector<double> legs, base;
+  for (int j = 0; j < m->njnt; ++j) {
+    const int dofs = m->jnt_type[j] == mjJNT_FREE ? 6 : 1;
+    for (int d = 0; d < dofs; ++d) {
+      (dofs == 6 ? base : legs).push_back(m->dof_armature[m->jnt_dofadr[j] + d]);
+    }
+  }
+  return {legs, base};
+}
+
+TEST(LocomotionPhysics, ArmatureIsTheModelFilesUnlessSet) {
+  const std::vector<double> free(6, 0.0);
+  const auto urdf = armature(rough_world({})->models[0].get());
+  EXPECT_EQ(urdf.first, std::vector<double>(12, 0.0));  // the URDF has none
+  EXPECT_EQ(urdf.second, free);
+  const auto like = armature(rough_world({"locomotion.robot=\"anymal_c_like\""})->models[0].get());
+  EXPECT_EQ(like.first, std::vector<double>(12, 0.01));  // anymal_c_like.xml's default class
+  EXPECT_EQ(like.second, free);
+  const auto world = rough_world({"locomotion.physics.armature=0.02"});
+  ASSERT_GT(world->models.size(), 1u);
+  for (const auto& model : world->models) {
+    const auto set = armature(model.get());
+    EXPECT_EQ(set.first, std::vector<double>(12, 0.02));
+    EXPECT_EQ(set.second, free);  // the base is not driven
+  }
 }
 
 TEST(LocomotionPhysics, KeysReachEveryModelOfTheBatch) {

@@ -61,20 +61,12 @@ CourseRow run_route(const CourseOptions& options, const CourseRoute& route, doub
   for (auto& o : offsets) o.x += route.start_x - CourseLayout::kStartX;
   const double length = route.goal_x - route.start_x + 0.5;
   const double edge = route.edge_x - CourseLayout::kStartX;  // past the scene's start
-  const TrialSetup setup{
-      .checkpoint = options.checkpoint,
-      .scene = "course",
-      .offsets = offsets,
-      .speed = options.speed,
-      .beta = beta,
-      .duration = 2 * length / std::abs(options.speed) + 3.0,
-      .seed = options.seed,
-      .approach_x = edge - kApproachDistance,
-      .probes = {{"1.0 m before", edge - 1.0}, {"0.5 m before", edge - 0.5}, {"edge", edge}},
-      .world_overrides = options.world_overrides,
-      .stochastic = options.stochastic,
-      .threads = options.threads,
-      .stop = options.progress.stop};
+  TrialSetup setup = trial_setup(options, beta);
+  setup.scene = "course";
+  setup.offsets = offsets;
+  setup.duration = 2 * length / std::abs(options.speed) + 3.0;
+  setup.approach_x = edge - kApproachDistance;
+  setup.probes = {{"1.0 m before", edge - 1.0}, {"0.5 m before", edge - 0.5}, {"edge", edge}};
   const auto records = run_trials(setup, [&](const RobotView& robot, TrialRecord& record) {
     judge_course_trial(route, robot, record);
   });
@@ -90,19 +82,9 @@ std::vector<CourseRow> course_experiment(const CourseOptions& options) {
   if (routes.empty()) {
     for (const auto& route : course_routes()) routes.push_back(&route);
   }
-  const auto betas = trial_betas(options.checkpoint, options.betas, options.allow_extrapolation);
-  const int total = static_cast<int>(routes.size() * betas.size());
-  std::vector<CourseRow> rows;
-  for (const CourseRoute* route : routes) {
-    for (double beta : betas) {
-      if (options.progress.stopped()) return rows;
-      CourseRow row = run_route(options, *route, beta);
-      if (options.progress.stopped()) return rows;  // a cell cut short is no row
-      rows.push_back(std::move(row));
-      options.progress.done(static_cast<int>(rows.size()), total);
-    }
-  }
-  return rows;
+  return run_trial_cells<CourseRow>(options, routes, [&](const CourseRoute* route, double beta) {
+    return run_route(options, *route, beta);
+  });
 }
 
 std::string format_course(const std::vector<CourseRow>& rows) {

@@ -29,18 +29,8 @@ struct CourseRoute {
 const std::vector<CourseRoute>& course_routes();
 const CourseRoute& course_route(const std::string& name);  // throws naming the routes
 
-struct CourseOptions {
-  std::string checkpoint;
+struct CourseOptions : TrialOptions {
   std::vector<std::string> routes;  // empty: all
-  std::vector<double> betas;        // empty: the metric's paper betas
-  int trials = 20;                  // robots per route and beta
-  double speed = 1.0;               // m/s forward command
-  uint64_t seed = 1;
-  std::vector<std::string> world_overrides;  // SessionOptions::world_overrides
-  bool stochastic = false;                   // SessionOptions::stochastic
-  bool allow_extrapolation = false;          // betas beyond the trained range (trial_betas)
-  int threads = 1;                           // SessionOptions::threads
-  CellProgress progress;                     // per height / route x beta
 };
 
 struct CourseRow {

@@ -16,20 +16,12 @@ StepUpRow run_height(const StepUpOptions& options, double height, double beta) {
   std::snprintf(scene, sizeof scene, "step:%.4f", height);
   // trials start 1-2 m before the step (scenes.h: its edge is 1 m ahead of the scene's start),
   // spread across the 8 m wide tile
-  TrialSetup setup{.checkpoint = options.checkpoint,
-                   .scene = scene,
-                   .offsets = spread_starts(options.trials, 1.0, 3.0, options.seed),
-                   .speed = options.speed,
-                   .beta = beta,
-                   .duration = options.duration,
-                   .seed = options.seed,
-                   .approach_x = 1.0 - kApproachDistance,
-                   // the edge is 1 m past the start, trials start 1-2 m before it
-                   .probes = {{"1.0 m before", 0.0}, {"0.5 m before", 0.5}, {"edge", 1.0}},
-                   .world_overrides = options.world_overrides,
-                   .stochastic = options.stochastic,
-                   .threads = options.threads,
-                   .stop = options.progress.stop};
+  TrialSetup setup = trial_setup(options, beta);
+  setup.scene = scene;
+  setup.offsets = spread_starts(options.trials, 1.0, 3.0, options.seed);
+  setup.duration = options.duration;
+  setup.approach_x = 1.0 - kApproachDistance;
+  setup.probes = {{"1.0 m before", 0.0}, {"0.5 m before", 0.5}, {"edge", 1.0}};
   const auto records = run_trials(setup, [&](const RobotView& robot, TrialRecord& record) {
     const mjModel* m = robot.model;
     const double edge_x = robot.scene_start.x + 1.0;
@@ -51,19 +43,9 @@ std::vector<StepUpRow> step_up_experiment(const StepUpOptions& options) {
                                   " m: expected a height in (0, 1.5] m (a step up)");
     }
   }
-  const auto betas = trial_betas(options.checkpoint, options.betas, options.allow_extrapolation);
-  const int total = static_cast<int>(options.heights.size() * betas.size());
-  std::vector<StepUpRow> rows;
-  for (double height : options.heights) {
-    for (double beta : betas) {
-      if (options.progress.stopped()) return rows;
-      StepUpRow row = run_height(options, height, beta);
-      if (options.progress.stopped()) return rows;  // a cell cut short is no row
-      rows.push_back(std::move(row));
-      options.progress.done(static_cast<int>(rows.size()), total);
-    }
-  }
-  return rows;
+  return run_trial_cells<StepUpRow>(options, options.heights, [&](double height, double beta) {
+    return run_height(options, height, beta);
+  });
 }
 
 std::string format_step_up(const std::vector<StepUpRow>& rows) {

@@ -11,19 +11,9 @@
 
 namespace dppo {
 
-struct StepUpOptions {
-  std::string checkpoint;
+struct StepUpOptions : TrialOptions {
   std::vector<double> heights = {0.27, 0.41};  // m
-  std::vector<double> betas;                   // empty: the metric's paper betas
-  int trials = 20;                             // robots per height and beta
-  double speed = 1.0;                          // m/s forward command
   double duration = 6.0;                       // s per trial
-  uint64_t seed = 1;
-  std::vector<std::string> world_overrides;  // SessionOptions::world_overrides
-  bool stochastic = false;                   // SessionOptions::stochastic
-  bool allow_extrapolation = false;          // betas beyond the trained range (trial_betas)
-  int threads = 1;                           // SessionOptions::threads
-  CellProgress progress;                     // per height / route x beta
 };
 
 struct StepUpRow {

@@ -160,6 +160,19 @@ std::vector<double> trial_betas(const std::string& checkpoint, const std::vector
   return chosen;
 }
 
+TrialSetup trial_setup(const TrialOptions& options, double beta) {
+  TrialSetup setup;
+  setup.checkpoint = options.checkpoint;
+  setup.speed = options.speed;
+  setup.beta = beta;
+  setup.seed = options.seed;
+  setup.world_overrides = options.world_overrides;
+  setup.stochastic = options.stochastic;
+  setup.threads = options.threads;
+  setup.stop = options.progress.stop;
+  return setup;
+}
+
 std::vector<SpawnPose> spread_starts(int trials, double back, double across, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> behind(0.0, back), side(-across, across), yaw(-0.2, 0.2);

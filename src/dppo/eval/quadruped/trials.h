@@ -70,6 +70,21 @@ TrialOutcomes tally(const std::vector<TrialRecord>& records);
 std::vector<std::vector<ProbeCalibration>> pooled_probes(
     const std::vector<std::pair<std::string, const TrialOutcomes*>>& cells);
 
+// What the step-up and the course share: the policy, the betas, the robots per cell, the
+// command and the world they run in.
+struct TrialOptions {
+  std::string checkpoint;
+  std::vector<double> betas;                 // empty: the metric's paper betas
+  int trials = 20;                           // robots per cell (height or route, and beta)
+  double speed = 1.0;                        // m/s forward command
+  uint64_t seed = 1;                         // of the start positions
+  std::vector<std::string> world_overrides;  // SessionOptions::world_overrides
+  bool stochastic = false;                   // SessionOptions::stochastic
+  bool allow_extrapolation = false;          // betas beyond the trained range (trial_betas)
+  int threads = 1;                           // SessionOptions::threads
+  CellProgress progress;                     // per height / route x beta
+};
+
 struct TrialSetup {
   std::string checkpoint;
   std::string scene;               // a play scene (scenes.h)
@@ -112,6 +127,31 @@ std::vector<TrialRecord> run_trials(const TrialSetup& setup, const TrialWatcher&
 // Each is checked against the policy's training range (check_policy_beta).
 std::vector<double> trial_betas(const std::string& checkpoint, const std::vector<double>& betas,
                                 bool allow_extrapolation);
+
+// A TrialSetup's fields that come from the options (policy, command, seed, world, threads, the
+// stop) at `beta`; the caller adds the scene, offsets, duration and probes.
+TrialSetup trial_setup(const TrialOptions& options, double beta);
+
+// The cells of an experiment: run_cell(item, beta) for each item (height, route) and each of
+// the options' betas (trial_betas), in order, with progress; a stop returns the rows finished
+// (a cell cut short is no row).
+template <typename Row, typename Item, typename RunCell>
+std::vector<Row> run_trial_cells(const TrialOptions& options, const std::vector<Item>& items,
+                                 RunCell run_cell) {
+  const auto betas = trial_betas(options.checkpoint, options.betas, options.allow_extrapolation);
+  const int total = static_cast<int>(items.size() * betas.size());
+  std::vector<Row> rows;
+  for (const Item& item : items) {
+    for (double beta : betas) {
+      if (options.progress.stopped()) return rows;
+      Row row = run_cell(item, beta);
+      if (options.progress.stopped()) return rows;
+      rows.push_back(std::move(row));
+      options.progress.done(static_cast<int>(rows.size()), total);
+    }
+  }
+  return rows;
+}
 
 // Trials' start offsets: `trials` robots up to `back` m behind the start, across [-across,
 // across] m, heading within +-0.2 rad of +x.

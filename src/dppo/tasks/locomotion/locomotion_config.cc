@@ -113,6 +113,10 @@ std::vector<Field> locomotion_fields(LocomotionConfig& c) {
        -kInf,
        kInf,
        {"mujoco", "dppo"}},
+      {"locomotion.physics.armature", &ph.armature,
+       "kg m^2 of armature on each leg joint; negative keeps the model file's (anymal_c 0, "
+       "anymal_c_like 0.01)",
+       -1, 10},
       {"locomotion.commands.resampling_time", &cmd.resampling_time, "s between new commands", 0.02,
        1e6},
       {"locomotion.commands.lin_vel_x", &cmd.lin_vel_x, "m/s, [min, max] forward command", -10, 10},

@@ -77,6 +77,9 @@ struct PhysicsConfig {
   // the foot spheres against the terrain: mujoco (MPR against the prism under each triangle) |
   // dppo (the exact closest point of each triangle; terrain_collider.h)
   std::string collider = "mujoco";
+  // kg m^2 of rotor inertia on each leg joint (MuJoCo's armature); negative keeps the model
+  // file's: 0 for anymal_c (the URDF has none), 0.01 for anymal_c_like
+  double armature = -1;
 };
 
 struct CommandsConfig {

@@ -172,6 +172,11 @@ void apply_physics(mjModel* m, const RobotIndex& index, const PhysicsConfig& phy
   m->njmax = std::max(m->njmax, rows_per_contact * m->nconmax + 24);
   route_mujoco_warnings();
   use_terrain_collider(m, index.terrain_geom, physics.collider == "dppo");
+  if (physics.armature >= 0) {
+    for (int j = 0; j < m->njnt; ++j) {
+      if (m->jnt_type[j] == mjJNT_HINGE) m->dof_armature[m->jnt_dofadr[j]] = physics.armature;
+    }
+  }
   if (physics.friction == "feet") {
     // a pair's condim is the larger of its geoms': condim 1 everywhere but the feet
     for (int g = 0; g < m->ngeom; ++g) {
