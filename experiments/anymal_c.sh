@@ -6,14 +6,16 @@
 #                                   (legged_gym's rough budget), seed 2 to 300 (experiment B's),
 #                                   flat DPPO-Wang and PPO seed 1 (experiment A's row), then
 #                                   the training variants: rough seed 1 fine-tuned under
-#                                   configs/anymal_c/NAME.toml (armature, armature_fall5) to
+#                                   configs/anymal_c/NAME.toml (armature seeds 1-2,
+#                                   armature_fall5 seed 1, the control `continued` seed 1) to
 #                                   VARIANT_ITERATIONS (default 1750: 250 past the start)
 #   experiments/anymal_c.sh save    keep every run in results/anymal_c/ (latest checkpoint,
 #                                   config, every 10th metrics row)
 #   experiments/anymal_c.sh eval    the step-up at 27 / 41 cm and the obstacle course inside the
 #                                   training distribution (1.0 m/s; commands are drawn in
 #                                   [-1, 1] m/s), 40 trials, beta -1.5 / 0 / +1.5, mean and drawn
-#                                   actions; the risk sweep of each finished run
+#                                   actions (and mean actions again with 160 trials from start
+#                                   seed 8); the risk sweep of each finished run
 # Runs go to runs/experiments/anymal_c/TERRAIN/METHOD/seedN (a run directory that is gone is
 # restored from results/anymal_c/ first). THREADS (default 2) threads per run.
 set -euo pipefail
@@ -33,8 +35,9 @@ stages=(
   "flat dppo_wang 1 0"
   "flat ppo 1 0"
 )
-# the training variants (configs/anymal_c/NAME.toml), each a fine-tune of rough seed 1
-variants=(armature armature_fall5)
+# the training variants: NAME SEED, a fine-tune of rough seed 1 under configs/anymal_c/NAME.toml
+# with its own SEED (episodes and minibatches; the start is the same)
+variants=("armature 1" "armature_fall5 1" "armature 2" "continued 1")
 variant_start=1500  # rough seed 1's last iteration: a variant's own rows come after it
 variant_iterations="${VARIANT_ITERATIONS:-1750}"
 
@@ -58,24 +61,20 @@ train_stage() {
   keep_run "$run" "$keep"
 }
 
-# trained RUN ITERATIONS: RUN's metrics reach ITERATIONS
-trained() {
-  [ -f "$1/latest.pt" ] && [ "$(last_iteration "$1/metrics.jsonl")" -ge "$2" ]
-}
-
-# train_variant NAME: rough seed 1 fine-tuned under configs/anymal_c/NAME.toml (a fresh
-# optimiser), or continued where it stopped
+# train_variant NAME SEED: rough seed 1 fine-tuned under configs/anymal_c/NAME.toml (a fresh
+# optimiser), or continued where it stopped; skipped once its kept metrics reach the iterations
+# (a finished variant may be kept without its checkpoint)
 train_variant() {
-  local run="$runs/rough/$1/seed1" keep="$kept/rough/$1/seed1"
+  local run="$runs/rough/$1/seed$2" keep="$kept/rough/$1/seed$2"
+  [ "$(last_iteration "$keep/metrics.jsonl")" -ge "$variant_iterations" ] && return 0
   restore_run "$run" "$keep"
-  trained "$run" "$variant_iterations" && return 0
   if [ -f "$run/latest.pt" ]; then
     $dppo train --resume --out "$run" --threads "$threads" \
       --set runner.iterations="$variant_iterations"
   else
     $dppo train --start-from "$kept/rough/dppo_wang/seed1/latest.pt" \
-      --config "configs/anymal_c/$1.toml" --set runner.iterations="$variant_iterations" \
-      --out "$run" --threads "$threads"
+      --config "configs/anymal_c/$1.toml" --set seed="$2" \
+      --set runner.iterations="$variant_iterations" --out "$run" --threads "$threads"
   fi
   keep_run "$run" "$keep" "$variant_start"
 }
@@ -108,6 +107,13 @@ eval_run() {
         mv "$out.tmp" "$out"
     fi
   done
+  # a second look at the paper's evaluation: 160 trials a cell from another start seed
+  out="$keep/step_up_1.0ms_mean160.json"
+  if stale "$out" "$keep/latest.pt"; then
+    $dppo stepup --checkpoint "$keep/latest.pt" --heights 0.27,0.41 --betas=-1.5,0,1.5 \
+      --trials 160 --speed 1.0 --seed 8 --threads "$threads" --out "$out.tmp" > /dev/null &&
+      mv "$out.tmp" "$out"
+  fi
 }
 
 case "$action" in
@@ -116,9 +122,12 @@ case "$action" in
       # shellcheck disable=SC2086
       train_stage $stage
     done
-    # VARIANTS (default all) picks some, e.g. to train them side by side
-    for name in ${VARIANTS:-${variants[@]}}; do
-      train_variant "$name"
+    # VARIANTS (default all: "NAME SEED" pairs, comma-separated) picks some, e.g. to train them
+    # side by side
+    IFS=, read -r -a picked <<< "${VARIANTS:-$(IFS=,; echo "${variants[*]}")}"
+    for variant in "${picked[@]}"; do
+      # shellcheck disable=SC2086  # NAME SEED
+      train_variant $variant
     done
     ;;
   save)
@@ -127,9 +136,10 @@ case "$action" in
       run="$runs/$terrain/$method/seed$seed"
       [ -f "$run/latest.pt" ] && keep_run "$run" "$kept/$terrain/$method/seed$seed"
     done
-    for name in "${variants[@]}"; do
-      run="$runs/rough/$name/seed1"
-      [ -f "$run/latest.pt" ] && keep_run "$run" "$kept/rough/$name/seed1" "$variant_start"
+    for variant in "${variants[@]}"; do
+      read -r name seed <<< "$variant"
+      run="$runs/rough/$name/seed$seed"
+      [ -f "$run/latest.pt" ] && keep_run "$run" "$kept/rough/$name/seed$seed" "$variant_start"
     done
     ;;
   eval)
@@ -137,8 +147,10 @@ case "$action" in
       read -r terrain method seed _ <<< "$stage"
       eval_run "$terrain" "$method" "$seed"
     done
-    for name in "${variants[@]}"; do
-      trained "$kept/rough/$name/seed1" "$variant_iterations" && eval_run rough "$name" 1
+    for variant in "${variants[@]}"; do
+      read -r name seed <<< "$variant"
+      [ "$(last_iteration "$kept/rough/$name/seed$seed/metrics.jsonl")" -ge "$variant_iterations" ] &&
+        eval_run rough "$name" "$seed"
     done
     ;;
   *)

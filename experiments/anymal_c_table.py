@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The step-up and the course on the URDF's robot (experiments/anymal_c.sh eval) as Markdown: per
 run and action mode, the 27 and 41 cm cells for beta -1.5 / 0 / +1.5, the course's routes, and
-the paper's direction checked against the targets:
+the paper's direction checked against the targets, and each rough run's risk sweep. Targets:
   at 41 cm the averse robot refuses >= 60% and >= 40 points more often than the seeking one;
   at 27 cm the seeking robot succeeds more often than the averse one;
   the averse robot falls less than the seeking one at both heights.
@@ -12,6 +12,10 @@ import os
 import sys
 
 from step_up_in_range_table import falls_below_q05, triple
+
+
+# the step-up files of a run (step_up_1.0ms_NAME.json) by the actions they took
+ACTIONS = {"mean": "mean", "drawn": "drawn", "mean160": "mean, 160 trials from seed 8"}
 
 
 def cell(rows, height, beta, key):
@@ -41,7 +45,7 @@ def main(root):
     found = []
     for path in sorted(glob.glob(os.path.join(root, "*", "*", "seed*", "step_up_1.0ms_*.json"))):
         run = os.path.relpath(os.path.dirname(path), root)
-        actions = path.rsplit("_", 1)[1][:-len(".json")]
+        actions = ACTIONS[os.path.basename(path)[len("step_up_1.0ms_"):-len(".json")]]
         rows = json.load(open(path))
         found.append((run, actions, rows))
         print("| %s | %s | %s |" % (run, actions, " | ".join(
@@ -67,5 +71,23 @@ def main(root):
                 " / ".join("%.3g" % r[k] for r in mine) for k in ("refusal", "success", "fell"))))
 
 
+def sweep_table(root):
+    """each rough run's risk sweep (dppo eval, 200 episodes a beta, one robot per tile)"""
+    print("| run | falls, beta -1.5 / -0.5 / 0 / 0.5 / 1.5 | unstable | velocity error at 0, m/s | "
+          "return at 0 |")
+    print("| --- | --- | --- | --- | --- |")
+    for path in sorted(glob.glob(os.path.join(root, "rough", "*", "seed*", "risk_table.json"))):
+        rows = sorted(json.load(open(path)), key=lambda r: r["beta"])
+        at0 = next(r for r in rows if r["beta"] == 0)
+        print("| %s | %s | %s | %.3g | %.3g |" % (
+            os.path.relpath(os.path.dirname(path), root),
+            " / ".join("%.3g" % r["fall_rate"] for r in rows),
+            " / ".join("%.3g" % r["unstable"] for r in rows), at0["lin_vel_error"],
+            at0["mean_return"]))
+
+
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "results/anymal_c")
+    results = sys.argv[1] if len(sys.argv) > 1 else "results/anymal_c"
+    main(results)
+    print()
+    sweep_table(results)

@@ -8,7 +8,9 @@
 keep_run() {
   local run="$1" kept="$2" after="${3:-}"
   mkdir -p "$kept"
-  cp "$run/latest.pt" "$kept/latest.pt.tmp" && mv "$kept/latest.pt.tmp" "$kept/latest.pt"
+  # an unchanged checkpoint keeps its time, so that the tables measured on it stay fresh (stale)
+  cmp -s "$run/latest.pt" "$kept/latest.pt" ||
+    { cp "$run/latest.pt" "$kept/latest.pt.tmp" && mv "$kept/latest.pt.tmp" "$kept/latest.pt"; }
   cp "$run/config.toml" "$kept/config.toml"
   python3 experiments/trim_metrics.py "$run/metrics.jsonl" ${after:+--after "$after"} \
     > "$kept/metrics.jsonl.tmp" && mv "$kept/metrics.jsonl.tmp" "$kept/metrics.jsonl"
