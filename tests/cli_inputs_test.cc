@@ -275,7 +275,7 @@ TEST(Cli, AStopEndsTheCellInProgress) {
     // a watchdog kills the command after 120 s (exit 137): the cell would have run on
     const auto r = dppo::testing::run_shell(
         std::string(DPPO_CLI) + " " + command + " --out " + out + " > " + log +
-        " 2>&1 & p=$!; (sleep 120; kill -KILL $p) 2>/dev/null & w=$!; " +
+        " 2>&1 & p=$!; (sleep 120; kill -KILL $p) > /dev/null 2>&1 & w=$!; " +
         "for i in $(seq 600); do grep -q iteration " + log +
         " && break; sleep 0.1; done; sleep 1; kill -TERM $p; wait $p; echo rc=$?; kill $w");
     EXPECT_NE(r.output.find("rc=130"), std::string::npos)
