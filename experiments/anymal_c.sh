@@ -66,7 +66,7 @@ train_stage() {
 # (a finished variant may be kept without its checkpoint)
 train_variant() {
   local run="$runs/rough/$1/seed$2" keep="$kept/rough/$1/seed$2"
-  [ "$(last_iteration "$keep/metrics.jsonl")" -ge "$variant_iterations" ] && return 0
+  variant_done "$1" "$2" && return 0
   restore_run "$run" "$keep"
   if [ -f "$run/latest.pt" ]; then
     $dppo train --resume --out "$run" --threads "$threads" \
@@ -79,41 +79,41 @@ train_variant() {
   keep_run "$run" "$keep" "$variant_start"
 }
 
+# measure KEEP NAME COMMAND ARGS...: `dppo COMMAND` on KEEP's checkpoint into KEEP/NAME.json,
+# unless that table is newer than the checkpoint (a failure is reported and the others go on)
+measure() {
+  local keep="$1" out="$1/$2.json" command="$3"
+  shift 3
+  stale "$out" "$keep/latest.pt" || return 0
+  { $dppo "$command" --checkpoint "$keep/latest.pt" "$@" --out "$out.tmp" > /dev/null &&
+    mv "$out.tmp" "$out"; } || echo "dppo $command failed: $out not measured" >&2
+}
+
 # eval_run TERRAIN METHOD SEED: the tables of a kept run, each unless newer than its checkpoint
 eval_run() {
   local keep="$kept/$1/$2/seed$3"
   [ -f "$keep/latest.pt" ] || return 0
-  if stale "$keep/risk_table.json" "$keep/latest.pt"; then
-    local per_tile=()
-    [ "$1" = rough ] && per_tile=(--set locomotion.eval_robots_per_tile=1)
-    $dppo eval --checkpoint "$keep/latest.pt" --episodes 200 "${per_tile[@]}" \
-      --out "$keep/risk_table.json.tmp" > /dev/null && mv "$keep/risk_table.json.tmp" "$keep/risk_table.json"
-  fi
+  local per_tile=()
+  [ "$1" = rough ] && per_tile=(--set locomotion.eval_robots_per_tile=1)
+  measure "$keep" risk_table eval --episodes 200 "${per_tile[@]}"
   [ "$1" = rough ] || return 0
-  local actions out stochastic
+  local trials=('--betas=-1.5,0,1.5' --speed 1.0 --threads "$threads") actions stochastic
   for actions in mean drawn; do
     stochastic=()
     [ "$actions" = drawn ] && stochastic=(--stochastic)
-    out="$keep/step_up_1.0ms_$actions.json"
-    if stale "$out" "$keep/latest.pt"; then
-      $dppo stepup --checkpoint "$keep/latest.pt" --heights 0.27,0.41 --betas=-1.5,0,1.5 \
-        --trials 40 --speed 1.0 --seed 7 "${stochastic[@]}" --threads "$threads" \
-        --out "$out.tmp" > /dev/null && mv "$out.tmp" "$out"
-    fi
-    out="$keep/course_1.0ms_$actions.json"
-    if stale "$out" "$keep/latest.pt"; then
-      $dppo course --checkpoint "$keep/latest.pt" --betas=-1.5,0,1.5 --trials 40 --speed 1.0 \
-        --seed 7 "${stochastic[@]}" --threads "$threads" --out "$out.tmp" > /dev/null &&
-        mv "$out.tmp" "$out"
-    fi
+    measure "$keep" "step_up_1.0ms_$actions" stepup --heights 0.27,0.41 "${trials[@]}" \
+      --trials 40 --seed 7 "${stochastic[@]}"
+    measure "$keep" "course_1.0ms_$actions" course "${trials[@]}" --trials 40 --seed 7 \
+      "${stochastic[@]}"
   done
   # a second look at the paper's evaluation: 160 trials a cell from another start seed
-  out="$keep/step_up_1.0ms_mean160.json"
-  if stale "$out" "$keep/latest.pt"; then
-    $dppo stepup --checkpoint "$keep/latest.pt" --heights 0.27,0.41 --betas=-1.5,0,1.5 \
-      --trials 160 --speed 1.0 --seed 8 --threads "$threads" --out "$out.tmp" > /dev/null &&
-      mv "$out.tmp" "$out"
-  fi
+  measure "$keep" step_up_1.0ms_mean160 stepup --heights 0.27,0.41 "${trials[@]}" --trials 160 \
+    --seed 8
+}
+
+# variant_done NAME SEED: the variant's kept metrics reach the iterations asked for
+variant_done() {
+  [ "$(last_iteration "$kept/rough/$1/seed$2/metrics.jsonl")" -ge "$variant_iterations" ]
 }
 
 case "$action" in
@@ -149,8 +149,7 @@ case "$action" in
     done
     for variant in "${variants[@]}"; do
       read -r name seed <<< "$variant"
-      [ "$(last_iteration "$kept/rough/$name/seed$seed/metrics.jsonl")" -ge "$variant_iterations" ] &&
-        eval_run rough "$name" "$seed"
+      variant_done "$name" "$seed" && eval_run rough "$name" "$seed"
     done
     ;;
   *)
